@@ -7,6 +7,8 @@
 //   hric_flux:      per axis with more than one cell: flux and antidiffusive flux (2 N_d) plus
 //                   alpha, outflow rate and three gradient components (5 N_c); an axis with one
 //                   cell (y in 2D) has only boundary faces: 2 N_d.
+//   plic_flux:      as hric_flux plus the fluid fraction (6 N_c per axis with more than one cell);
+//                   the plane fit (a bisection of the box-plane cut) is compute, not bytes.
 //   update:         alpha read and written, fluid fraction (3 N_c), face flux and limited water
 //                   flux on every face (2 sum N_d).
 //   green_gauss:    alpha (N_c), node values written then read (2 N_nodes), gradient (3 N_c).
@@ -14,6 +16,7 @@
 //                   (2 sum N_d).
 #include "bench/bench_common.hpp"
 #include "kernels/green_gauss.hpp"
+#include "kernels/plic.hpp"
 #include "kernels/vof.hpp"
 #include "solver/grid.hpp"
 
@@ -93,6 +96,19 @@ struct VofCase {
       kernels::hric_flux(d, grid.faces(d), grid.metric(), alpha, flux[d], outflow_rate, grad, dt, p, water[d]);
   }
 
+  void plic_all() {
+    const kernels::HricParams p;
+    for (int d = 0; d < 3; ++d)
+      kernels::plic_flux(d, grid.faces(d), grid.metric(), alpha, flux[d], outflow_rate, grad, fluid_fraction, dt, 1e-6,
+                         p, water[d]);
+  }
+
+  double plic_bytes() const {
+    double b = 0;
+    for (int d = 0; d < 3; ++d) b += 2 * n_faces[d] + (grid.cells(d) > 1 ? 6 * n_cells : 0.0);
+    return b * sizeof(Real);
+  }
+
   double hric_bytes() const {
     double b = 0;
     for (int d = 0; d < 3; ++d) b += 2 * n_faces[d] + (grid.cells(d) > 1 ? 5 * n_cells : 0.0);
@@ -114,6 +130,14 @@ void BM_VofHricFlux(benchmark::State& state) {
   set_label(state);
 }
 BENCHMARK(BM_VofHricFlux)->Arg(2)->Arg(3)->UseManualTime()->Unit(benchmark::kMicrosecond);
+
+void BM_VofPlicFlux(benchmark::State& state) {
+  VofCase c = make_case(state);
+  for (auto _ : state) time_kernel(state, [&] { c.plic_all(); });
+  report_bandwidth(state, c.plic_bytes());
+  set_label(state);
+}
+BENCHMARK(BM_VofPlicFlux)->Arg(2)->Arg(3)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 void BM_VofUpdate(benchmark::State& state) {
   VofCase c = make_case(state);

@@ -107,10 +107,14 @@ const char* to_string(GravityDensity g);
 // the frame terms alone).
 enum class VofMode { transport, undisturbed };
 const char* to_string(VofMode m);
+// The face value of the transport: HRIC (the paper's) or the geometric PLIC slab (kernels/plic.hpp).
+enum class VofScheme { hric, plic };
+const char* to_string(VofScheme s);
 
 struct SolverControl {
   HricVariant hric_variant = HricVariant::standard;  // modified: docs/hric.md
   VofMode vof = VofMode::transport;
+  VofScheme vof_scheme = VofScheme::hric;
   GravityDensity gravity_density = GravityDensity::line_average;
   int max_outer = 2;               // SIMPLE outer iterations per step (1: a projection method)
   double outer_tolerance = 1e-3;   // on max |u^{k+1} - u^k| / max(max |u|, velocity_scale)

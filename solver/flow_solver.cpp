@@ -23,6 +23,8 @@ VofTransport::Options vof_options(const Case& c) {
   o.max_interface_courant = c.time.max_interface_courant;
   o.variant = c.solver.hric_variant == HricVariant::modified ? kernels::HricVariant::modified
                                                              : kernels::HricVariant::standard;
+  o.scheme = c.solver.vof_scheme == VofScheme::plic ? VofTransport::Scheme::plic
+                                                    : VofTransport::Scheme::hric;
   return o;
 }
 }  // namespace

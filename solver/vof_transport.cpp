@@ -1,5 +1,6 @@
 #include "solver/vof_transport.hpp"
 
+#include "kernels/plic.hpp"
 #include "kernels/vof.hpp"
 
 #include <cmath>
@@ -55,6 +56,10 @@ VofTransport::VofTransport(const Grid& grid, Options opt) : opt_(opt), metric_(g
   outflow_rate_ = grid.make_cell_field("vof::outflow_rate");
   r_plus_ = grid.make_cell_field("vof::r_plus");
   r_minus_ = grid.make_cell_field("vof::r_minus");
+  // The limiter writes interior cells only; a ghost's factors stay 1, so the antidiffusive flux of
+  // an outflow boundary face (PLIC) is limited by its interior cell alone.
+  Kokkos::deep_copy(r_plus_, 1.0);
+  Kokkos::deep_copy(r_minus_, 1.0);
   water_ = grid.make_face_field("vof::water");
 }
 
@@ -103,10 +108,16 @@ VofStats VofTransport::advance(const CellField& alpha, const FaceField& face_flu
     const double h = last ? remaining : remaining / left;
     stats.max_interface_courant = std::fmax(stats.max_interface_courant, iface_rate * h);
 
-    if (opt_.interface_angle_correction)
+    const bool plic = opt_.scheme == Scheme::plic;
+    if (opt_.interface_angle_correction || plic)
       kernels::green_gauss_gradient(cells_, metric_, alpha, nodes_, gradient_);
-    for (int d = 0; d < 3; ++d)
-      kernels::hric_flux(d, faces_[d], metric_, alpha, face_flux[d], outflow_rate_, gradient_, h, hric_, water_[d]);
+    for (int d = 0; d < 3; ++d) {
+      if (plic)
+        kernels::plic_flux(d, faces_[d], metric_, alpha, face_flux[d], outflow_rate_, gradient_, fluid_fraction, h,
+                           opt_.interface_tolerance, hric_, water_[d]);
+      else
+        kernels::hric_flux(d, faces_[d], metric_, alpha, face_flux[d], outflow_rate_, gradient_, h, hric_, water_[d]);
+    }
     if (opt_.flux_limiter) {
       kernels::fct_limiter_factors(cells_, metric_, alpha, face_flux, water_, fluid_fraction, h,
                                    opt_.divergence_correction, r_plus_, r_minus_);

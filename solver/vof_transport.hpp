@@ -40,7 +40,11 @@ struct VofStats {
 
 class VofTransport {
  public:
+  // The face value: HRIC (the paper's), or the geometric PLIC slab of kernels/plic.hpp.
+  enum class Scheme { hric, plic };
+
   struct Options {
+    Scheme scheme = Scheme::hric;
     double max_interface_courant = 0.3;
     bool interface_angle_correction = true;
     kernels::HricVariant variant = kernels::HricVariant::standard;

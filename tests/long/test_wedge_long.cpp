@@ -13,22 +13,28 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 using namespace plunge;
 using namespace plunge::solver;
 
 namespace {
-// The 30-degree wedge at 1 m/s on the half domain x >= 0, 0.5 mm cells over x < 0.18 m and the
-// band the water rises through in grid axes (z from the keel to the jet root at about 0.09 m),
-// run to 62 mm of penetration: c reaches about 0.15 m = 300 cells.
+// The 30-degree wedge at 1 m/s on the half domain x >= 0, 0.5 mm cells over x < 0.195 m and the
+// band the water rises through in grid axes (z from the keel to past the jet root, which ends at
+// about 0.10 m), run to 62 mm of penetration: c reaches about 0.17 m = 350 cells. The far field
+// sits 11 c to the side and 8 c below the keel at the end: the inlets hold the absolute velocity
+// at zero, which acts as a wall, and with the side at 0.5 m and the bottom at 0.25 m below the
+// keel (about 3 c and 1.5 c) the force grew faster than linearly (F/(rho V^3 t) 13.8, 15.8,
+// 18.4, 22.3 over the four quarters of a 2 mm run, against 13.4, 13.9, 14.2, 14.9 here).
 std::string fine_constant_speed_wedge() {
   std::ostringstream s;
   s << "[case]\nname = \"wedge_cp_long\"\n"
-    << "[grid.x]\nlo = 0.0\nhi = 0.5\nstretch_ratio = 1.08\nmax_spacing = 0.01\n"
-    << "[[grid.x.zones]]\nlo = 0.0\nhi = 0.18\nspacing = 0.0005\n"
+    << "[grid.x]\nlo = 0.0\nhi = 2.0\nstretch_ratio = 1.08\nmax_spacing = 0.05\n"
+    << "[[grid.x.zones]]\nlo = 0.0\nhi = 0.195\nspacing = 0.0005\n"
     << "[grid.y]\nlo = 0.0\nhi = 0.005\ncells = 1\n"
-    << "[grid.z]\nlo = -0.25\nhi = 0.25\nstretch_ratio = 1.08\nmax_spacing = 0.01\n"
-    << "[[grid.z.zones]]\nlo = -0.005\nhi = 0.1\nspacing = 0.0005\n"
+    << "[grid.z]\nlo = -1.5\nhi = 0.25\nstretch_ratio = 1.08\nmax_spacing = 0.05\n"
+    << "[[grid.z.zones]]\nlo = -0.005\nhi = 0.11\nspacing = 0.0005\n"
     << "[fluids]\ngravity = 0.0\n"
     << "[water]\nlevel = 0.0\n"
     << "[body]\ntype = \"wedge\"\ndeadrise_deg = 30.0\nhalf_width = 0.25\nmass = 10.0\n"
@@ -51,12 +57,13 @@ TEST(WedgeEntryLong, ConstantSpeedPeakPressureFollowsZhaoFaltinsen) {
   const double q = 0.5 * c.fluids.water_density * 1.0 * 1.0;  // rho V^2 / 2
   // Cp_max over the last fifth of the run (the similarity flow: a constant), and the force slope.
   std::vector<double> cp_late, t_after, force;
+  std::vector<std::pair<double, double>> cp_history;  // (t, Cp_max) over the second half, printed
   std::ostringstream log;
   sim.run("", log, [&](const Simulation& s, const StepStats& st) {
     if (std::isnan(s.contact_time())) return;
     t_after.push_back(s.time() - s.contact_time());
     force.push_back(st.loads.force[2] / s.body()->span());
-    if (s.time() < 0.8 * c.time.end) return;
+    if (s.time() < 0.5 * c.time.end) return;
     const auto& surface = s.body()->geometry().surface;
     if (cells.extent(0) == 0) {
       cells = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), surface.cell);
@@ -66,8 +73,18 @@ TEST(WedgeEntryLong, ConstantSpeedPeakPressureFollowsZhaoFaltinsen) {
     double pmax = 0;
     for (int n = 0; n < surface.size; ++n)
       if (area(n, 0) != 0 || area(n, 2) != 0) pmax = std::max(pmax, p(cells(n, 0), cells(n, 1), cells(n, 2)));
-    cp_late.push_back(pmax / q);
+    cp_history.emplace_back(s.time(), pmax / q);
+    if (s.time() >= 0.8 * c.time.end) cp_late.push_back(pmax / q);
   });
+  // Window means of Cp_max over the second half (tenths of the run): a converged similarity flow
+  // shows a constant; a drift shows the resolution of the jet root still growing with c.
+  for (int w = 5; w < 10; ++w) {
+    double sum = 0;
+    int count = 0;
+    for (const auto& [t, cp] : cp_history)
+      if (t >= 0.1 * w * c.time.end && t < 0.1 * (w + 1) * c.time.end) sum += cp, ++count;
+    std::cout << "[ wedge long ] Cp_max, t/end in [" << 0.1 * w << ", " << 0.1 * (w + 1) << "): " << sum / count << "\n";
+  }
   ASSERT_FALSE(cp_late.empty()) << log.str();
   double mean = 0, lo = 1e300, hi = -1e300;
   for (double v : cp_late) {

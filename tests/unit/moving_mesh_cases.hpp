@@ -5,21 +5,25 @@
 #include "kernels/projection.hpp"
 #include "solver/simulation.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <string>
 
 namespace plunge::validation {
-inline std::string moving_still_water(const std::string& motion, const std::string& boundary, double end) {
+// A 0.4 m square box, `cells` a side (1 cm cells by default), water up to z = 1.3 mm; `solver`
+// adds lines to [solver]; adaptive steps up to dt_max.
+inline std::string moving_still_water(const std::string& motion, const std::string& boundary, double end,
+                                      int cells = 40, const std::string& solver = "", double dt_max = 2e-3) {
   std::ostringstream s;
   s << "[case]\nname = \"moving_still_water\"\n"
-    << "[grid.x]\nlo = -0.2\nhi = 0.2\ncells = 40\n"
+    << "[grid.x]\nlo = -0.2\nhi = 0.2\ncells = " << cells << "\n"
     << "[grid.y]\nlo = 0.0\nhi = 0.01\ncells = 1\n"
-    << "[grid.z]\nlo = -0.2\nhi = 0.2\ncells = 40\n"
+    << "[grid.z]\nlo = -0.2\nhi = 0.2\ncells = " << cells << "\n"
     << "[water]\nlevel = 0.0013\n"
     << "[motion]\nmode = \"prescribed\"\n" << motion << "\n"
     << "[boundary]\n" << boundary << "\n"
-    << "[time]\nend = " << end << "\ndt = 1e-3\nadaptive = true\ndt_max = 2e-3\n"
-    << "[solver]\nmax_outer = 2\n";
+    << "[time]\nend = " << end << "\ndt = " << std::min(1e-3, dt_max) << "\nadaptive = true\ndt_max = " << dt_max << "\n"
+    << "[solver]\nmax_outer = 2\n" << solver << "\n";
   return s.str();
 }
 

@@ -56,3 +56,17 @@ TEST(MovingMesh, PitchingFrameTermsWithTheInterfaceHeldLevel) {
   std::cout << "[ moving mesh ] the same with arithmetic-mean gravity weights: max |u| = " << arithmetic << " m/s\n";
   EXPECT_GT(arithmetic, 1e-2);  // the imbalance the line average removes
 }
+
+TEST(MovingMesh, PitchingGridKeepsStillWaterStillWithPlic) {
+  // The rotation case with the VOF transported, on 80^2 cells (5 mm) with steps of at most
+  // 5e-4 s, and the geometric PLIC face value: HRIC's tail behind the sliding interface moves the
+  // water at 1e-2 m/s and more, on every grid (long.MovingMeshLong.PitchingGridKeepsStillWaterStill
+  // has the grid sequence of both). The bound, 1e-3 m/s.
+  const std::string text = moving_still_water("pitch_rate = 0.5",
+                                              "x_lo = \"velocity_inlet\"\nx_hi = \"velocity_inlet\"\n"
+                                              "z_lo = \"velocity_inlet\"\nz_hi = \"pressure_outlet\"",
+                                              0.2, 80, "vof_scheme = \"plic\"", 5e-4);
+  const double worst = max_velocity_over_run(text);
+  std::cout << "[ moving mesh ] pitching 0.5 rad/s, PLIC, 80^2 cells: max |u| = " << worst << " m/s\n";
+  EXPECT_LT(worst, 1e-3);
+}

@@ -2,6 +2,7 @@
 // on rough flux fields, and the advection of a disk against its exact translated/rotated shape.
 #include "kernels/green_gauss.hpp"
 #include "kernels/hric.hpp"
+#include "kernels/plic.hpp"
 #include "kernels/vof.hpp"
 #include "solver/grid.hpp"
 #include "solver/vof_transport.hpp"
@@ -465,6 +466,36 @@ TEST(VofKernels, GreenGaussGradientParity) {
   EXPECT_LT(green_gauss_parity_error(nonuniform_grid_2d(), 32), 1e-12);
 }
 
+// The PLIC slab (kernels/plic.hpp): the two slabs that split a cell along an axis hold the
+// cell's water between them, the whole cell is alpha, and a level plane gives the 1D answer.
+TEST(VofKernels, PlicSlabsSplitTheCellsWater) {
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(-1, 1), pos(0.2, 2), frac(0.01, 0.99);
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    double m[3] = {u(gen), trial % 2 ? 0.0 : u(gen), u(gen)};
+    const double len = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+    for (double& v : m) v /= len;
+    const double w[3] = {pos(gen), pos(gen), pos(gen)};
+    const double alpha = frac(gen);
+    const double s = kernels::settled_plane_offset(alpha, m, w);
+    for (int d = 0; d < 3; ++d) {
+      const double t = frac(gen) * w[d];
+      const double high = kernels::plic_slab_fraction(s, m, w, d, 1, t);
+      const double low = kernels::plic_slab_fraction(s, m, w, d, -1, w[d] - t);
+      worst = std::max(worst, std::abs(high * t + low * (w[d] - t) - alpha * w[d]));
+      worst = std::max(worst, std::abs(kernels::plic_slab_fraction(s, m, w, d, 1, w[d]) - alpha));
+    }
+  }
+  EXPECT_LT(worst, 1e-10);
+  // Level water 0.3 deep in a cell 1 high: a top slab 0.8 thick holds 0.1 of water, the bottom
+  // slab 0.2 thick is full.
+  const double up[3] = {0, 0, 1}, w[3] = {1, 1, 1};
+  const double s = kernels::settled_plane_offset(0.3, up, w);
+  EXPECT_NEAR(kernels::plic_slab_fraction(s, up, w, 2, 1, 0.8), 0.1 / 0.8, 1e-12);
+  EXPECT_NEAR(kernels::plic_slab_fraction(s, up, w, 2, -1, 0.2), 1.0, 1e-12);
+}
+
 TEST(VofKernels, GreenGaussExactForLinearFieldOnUniformGrid) {
   // On a uniform grid node averages of a linear field are exact, so is the gradient.
   const Grid grid = cube_grid(8);
@@ -656,15 +687,22 @@ TEST(VofTransport, RejectsBadInput) {
 // ---- validation: advection of a disk ----------------------------------------------------------
 
 namespace {
-RunResult diagonal_disk(int n) {
+VofTransport::Options with_scheme(VofTransport::Scheme scheme) {
+  VofTransport::Options o;
+  o.scheme = scheme;
+  return o;
+}
+
+RunResult diagonal_disk(int n, VofTransport::Scheme scheme = VofTransport::Scheme::hric) {
   // Disk of radius 0.15 from (0.25, 0.25) to (0.75, 0.75) at u = w = 1 over t = 0.5.
   const Grid grid = square_grid(n);
   const double vel[3] = {1, 0, 1};
   const FaceField flux = uniform_flux(grid, vel);
-  return run(grid, disk_field(grid, 0.25, 0.25, 0.15), disk_field(grid, 0.75, 0.75, 0.15), flux, 0.05, 10);
+  return run(grid, disk_field(grid, 0.25, 0.25, 0.15), disk_field(grid, 0.75, 0.75, 0.15), flux, 0.05, 10,
+             with_scheme(scheme));
 }
 
-RunResult rotating_disk(int n) {
+RunResult rotating_disk(int n, VofTransport::Scheme scheme = VofTransport::Scheme::hric) {
   // Solid-body rotation about (0.5, 0.5), omega = 2 pi: one revolution in t = 1.
   const Grid grid = square_grid(n);
   const double omega = 2 * pi;
@@ -672,7 +710,7 @@ RunResult rotating_disk(int n) {
     return -0.5 * omega * ((x - 0.5) * (x - 0.5) + (z - 0.5) * (z - 0.5));
   });
   const HostView3 disk = disk_field(grid, 0.5, 0.75, 0.15);
-  return run(grid, disk, disk, flux, 0.02, 50);
+  return run(grid, disk, disk, flux, 0.02, 50, with_scheme(scheme));
 }
 }  // namespace
 
@@ -712,6 +750,26 @@ TEST(VofAdvection, RotatingDisk) {
   }
   EXPECT_LT(coarse.shape_error, 0.1);
   EXPECT_LT(fine.shape_error, coarse.shape_error);
+}
+
+// The geometric PLIC face value (kernels/plic.hpp) on the same two disks: bounded and
+// conservative like HRIC (the same FCT limiter), and sharper, which is why it exists. The
+// comparison is the criterion: no number of its own was promised.
+TEST(VofAdvection, PlicIsSharperThanHricOnBothDisks) {
+  using Scheme = VofTransport::Scheme;
+  const RunResult results[4] = {diagonal_disk(100, Scheme::hric), diagonal_disk(100, Scheme::plic),
+                                rotating_disk(100, Scheme::hric), rotating_disk(100, Scheme::plic)};
+  print("diagonal disk, HRIC", "100^2", results[0]);
+  print("diagonal disk, PLIC", "100^2", results[1]);
+  print("rotating disk, HRIC", "100^2", results[2]);
+  print("rotating disk, PLIC", "100^2", results[3]);
+  for (const RunResult& r : results) {
+    EXPECT_GE(r.min_alpha, -1e-6);
+    EXPECT_LE(r.max_alpha, 1 + 1e-6);
+    EXPECT_LT(std::abs(r.relative_mass_error), 1e-10);
+  }
+  EXPECT_LT(results[1].shape_error, results[0].shape_error);
+  EXPECT_LT(results[3].shape_error, results[2].shape_error);
 }
 
 // 3D path (8 neighbours in the node average, three flux directions): a sphere of radius 0.2
