@@ -22,6 +22,7 @@ KOKKOS_INLINE_FUNCTION void plane_extents(const Real n[3], const Real w[3], Real
 
 KOKKOS_INLINE_FUNCTION Real positive_cube(Real x) { return x > 0 ? x * x * x : Real(0); }
 KOKKOS_INLINE_FUNCTION Real positive_square(Real x) { return x > 0 ? x * x : Real(0); }
+KOKKOS_INLINE_FUNCTION Real positive_part(Real x) { return x > 0 ? x : Real(0); }
 
 // Fraction of a box with extents a[0] >= a[1] >= a[2] >= 0 along the plane normal (a_i = |n_i| w_i)
 // lying below n . x = u, with u measured from the box's lowest corner (0 <= u <= sum a).
@@ -45,23 +46,54 @@ KOKKOS_INLINE_FUNCTION Real box_fraction_below(Real u, Real a0, Real a1, Real a2
   return u / a0;
 }
 
+// d/du of box_fraction_below: the cut's area over the volume, per unit of n (same reductions).
+KOKKOS_INLINE_FUNCTION Real box_fraction_slope(Real u, Real a0, Real a1, Real a2) {
+  const Real total = a0 + a1 + a2;
+  if (!(total > 0) || u <= 0 || u >= total) return Real(0);
+  const Real eps = Real(1e-6) * total;
+  if (a2 > eps) {
+    const Real s = positive_square(u) - positive_square(u - a0) - positive_square(u - a1) - positive_square(u - a2) +
+                   positive_square(u - a0 - a1) + positive_square(u - a0 - a2) + positive_square(u - a1 - a2) -
+                   positive_square(u - total);
+    return s / (2 * a0 * a1 * a2);
+  }
+  if (a1 > eps) {
+    return (positive_part(u) - positive_part(u - a0) - positive_part(u - a1) + positive_part(u - a0 - a1)) / (a0 * a1);
+  }
+  return 1 / a0;
+}
+
 // Offset s of the plane n . (x - x_P) = s below which a box of widths w holds the fraction alpha
 // of its volume (unit normal n). Ends: alpha <= 0 gives -half extent, alpha >= 1 +half extent.
+// Newton's method on the monotone piecewise cubic, kept inside a bisection bracket: a handful of
+// iterations where plain bisection took about 47 (it runs per interface cell in the PLIC face
+// value and the balanced gravity weights).
 KOKKOS_INLINE_FUNCTION Real settled_plane_offset(Real alpha, const Real n[3], const Real w[3]) {
   Real a[3];
   plane_extents(n, w, a);
   const Real total = a[0] + a[1] + a[2];
   if (alpha <= 0) return -Real(0.5) * total;
   if (alpha >= 1) return Real(0.5) * total;
-  Real lo = 0, hi = total;
-  for (int it = 0; it < 60 && hi - lo > Real(1e-14) * total; ++it) {
-    const Real mid = Real(0.5) * (lo + hi);
-    if (box_fraction_below(mid, a[0], a[1], a[2]) < alpha)
-      lo = mid;
+  Real lo = 0, hi = total, u = alpha * total;
+  for (int it = 0; it < 100 && hi - lo > Real(1e-14) * total; ++it) {
+    const Real r = box_fraction_below(u, a[0], a[1], a[2]) - alpha;
+    if (r == 0) break;
+    if (r < 0)
+      lo = u;
     else
-      hi = mid;
+      hi = u;
+    const Real slope = box_fraction_slope(u, a[0], a[1], a[2]);
+    Real next = slope > 0 ? u - r / slope : Real(0.5) * (lo + hi);
+    // Newton's step only while it stays strictly inside the bracket and shrinks the residual's
+    // interval; otherwise halve.
+    if (!(next > lo && next < hi)) next = Real(0.5) * (lo + hi);
+    if (kmath::abs(next - u) < Real(1e-15) * total) {
+      u = next;
+      break;
+    }
+    u = next;
   }
-  return Real(0.5) * (lo + hi) - Real(0.5) * total;
+  return u - Real(0.5) * total;
 }
 
 // Fraction of a box of widths w below the plane n . (x - x_centre) = s (unit normal n).
