@@ -140,10 +140,7 @@ void FlowSolver::initial_projection() {
   compute_fluxes(f_.velocity, flux_, absolute);
   kernels::pressure_rhs(grid_.metric(), grid_.range(Range::interior), flux_, 1.0, rhs_);
   kernels::add_embedded_surface_flux(body_.count, body_.cells, body_.area_vector, body_.centroid, frame, 1.0, rhs_);
-  Kokkos::deep_copy(p_corr_, 0.0);
-  const SolverControl& sc = case_.solver;
-  initial_projection_ = multigrid_ ? multigrid_->solve(op, rhs_, p_corr_, sc.pressure_tolerance, sc.pressure_max_iterations)
-                                   : pressure_.solve(op, rhs_, p_corr_, sc.pressure_tolerance, sc.pressure_max_iterations);
+  initial_projection_ = solve_pressure_correction(op);
   for (int c = 0; c < 3; ++c) {
     if (grid_.is_2d() && c == 1) continue;
     kernels::correct_velocity(grid_.metric(), grid_.faces(c), c, f_.velocity[c], p_corr_, f_.density, 1.0,
@@ -152,6 +149,13 @@ void FlowSolver::initial_projection() {
   enforce_body(f_.velocity, frame);
   bc_.fill_velocity(f_.velocity);
   for (int c = 0; c < 3; ++c) Kokkos::deep_copy(f_.velocity_old[c], f_.velocity[c]);
+}
+
+PressureSolveStats FlowSolver::solve_pressure_correction(const kernels::PoissonOperator& op) {
+  const SolverControl& sc = case_.solver;
+  Kokkos::deep_copy(p_corr_, 0.0);
+  return multigrid_ ? multigrid_->solve(op, rhs_, p_corr_, sc.pressure_tolerance, sc.pressure_max_iterations)
+                    : pressure_.solve(op, rhs_, p_corr_, sc.pressure_tolerance, sc.pressure_max_iterations);
 }
 
 void FlowSolver::compute_fluxes(const FaceField& u, const FaceField& flux, const Frame& frame) {
@@ -277,10 +281,7 @@ StepStats FlowSolver::step(double dt, double dt_previous, bool first) {
                                        c0 / dt, rhs_);
     continuity_frame_ = frame_end;
     if (outlet_moved) kernels::add_dirichlet_values(op, outlet_delta_, rhs_);
-    Kokkos::deep_copy(p_corr_, 0.0);
-    const PressureSolveStats ps =
-        multigrid_ ? multigrid_->solve(op, rhs_, p_corr_, sc.pressure_tolerance, sc.pressure_max_iterations)
-                   : pressure_.solve(op, rhs_, p_corr_, sc.pressure_tolerance, sc.pressure_max_iterations);
+    const PressureSolveStats ps = solve_pressure_correction(op);
     st.pressure_iterations += ps.iterations;
     st.pressure_seconds += ps.seconds;
     st.pressure_residual = ps.relative_residual;

@@ -89,6 +89,8 @@ class FlowSolver {
   void update_gravity_density();  // rho_g,f for the current alpha and gravity direction
   void momentum_predictor(const kernels::MomentumInputs& in, const FaceField& ustar);
   void compute_fluxes(const FaceField& u, const FaceField& flux, const Frame& frame);
+  // p' from A p' = rhs_ with the case's solver (multigrid- or Jacobi-preconditioned CG), from zero.
+  PressureSolveStats solve_pressure_correction(const kernels::PoissonOperator& op);
   void enforce_body(const FaceField& u, const Frame& frame);
   void initial_projection();
 

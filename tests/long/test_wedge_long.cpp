@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 #include <utility>
@@ -59,7 +60,9 @@ TEST(WedgeEntryLong, ConstantSpeedPeakPressureFollowsZhaoFaltinsen) {
   std::vector<double> cp_late, t_after, force;
   std::vector<std::pair<double, double>> cp_history;  // (t, Cp_max) over the second half, printed
   std::ostringstream log;
-  sim.run("", log, [&](const Simulation& s, const StepStats& st) {
+  // PLUNGE_TEST_OUTPUT names a folder for the run's output (history.csv), to study it afterwards.
+  const char* out = std::getenv("PLUNGE_TEST_OUTPUT");
+  sim.run(out ? out : "", log, [&](const Simulation& s, const StepStats& st) {
     if (std::isnan(s.contact_time())) return;
     t_after.push_back(s.time() - s.contact_time());
     force.push_back(st.loads.force[2] / s.body()->span());
@@ -93,23 +96,35 @@ TEST(WedgeEntryLong, ConstantSpeedPeakPressureFollowsZhaoFaltinsen) {
     hi = std::max(hi, v);
   }
   mean /= cp_late.size();
-  // Force: the similarity constant from the last half (2 F per half model).
+  // Force (2 F per half model): F/(rho V^3 t) over the second half of the penetration, its mean
+  // and the least-squares slope, and the R^2 of the linear growth.
   const size_t start = t_after.size() / 2;
-  double st = 0, sf = 0, stt = 0, stf = 0;
-  const double n = double(t_after.size() - start);
+  double st = 0, sf = 0, stt = 0, stf = 0, ratio = 0;
+  const double n = double(t_after.size() - start), rho = c.fluids.water_density;
   for (size_t m = start; m < t_after.size(); ++m) {
     st += t_after[m];
     sf += 2 * force[m];
     stt += t_after[m] * t_after[m];
     stf += t_after[m] * 2 * force[m];
+    ratio += 2 * force[m] / (rho * t_after[m]);
   }
-  const double slope = (n * stf - st * sf) / (n * stt - st * st) / c.fluids.water_density;
+  ratio /= n;
+  const double k = (n * stf - st * sf) / (n * stt - st * st), b = (sf - k * st) / n;
+  double ss_res = 0, ss_tot = 0;
+  for (size_t m = start; m < t_after.size(); ++m) {
+    ss_res += std::pow(2 * force[m] - (k * t_after[m] + b), 2);
+    ss_tot += std::pow(2 * force[m] - sf / n, 2);
+  }
+  const double r2 = 1 - ss_res / ss_tot;
   std::cout << "[ wedge long ] Cp_max over the last fifth: mean " << mean << " (" << lo << " to " << hi << ", "
-            << cp_late.size() << " steps); F/(rho V^3 t) slope " << slope << "; " << sim.grid().interior_cells()
-            << " cells\n";
-  // Issue 6: within 5% of the similarity solution's 6.927.
+            << cp_late.size() << " steps); F/(rho V^3 t) over the second half: mean " << ratio << ", slope "
+            << k / rho << ", R^2 " << r2 << "; " << sim.grid().interior_cells() << " cells\n";
+  // Issue 6: Cp_max within 5% of the similarity solution's 6.927; F/(rho V^3 t) within 10% of
+  // 14.2 (the mean of the ratio the issue names: the slope of a fit over a window is thrown by a
+  // transient of a few per cent, as the jet leaves the wall, that the mean is not); linear growth.
   EXPECT_NEAR(mean, 6.927, 0.05 * 6.927);
-  EXPECT_NEAR(slope, 14.2, 1.42);
+  EXPECT_NEAR(ratio, 14.2, 1.42);
+  EXPECT_GT(r2, 0.98);
 }
 
 TEST(WedgeEntryLong, FreeFall) {
