@@ -3,8 +3,11 @@
 //    the Zhao-Faltinsen similarity solution, Cp_max = 6.927, with the wetted half-width c at
 //    about 300 cells (the jet root is thin);
 //  - the free fall of cases/wedge_drop_half.toml on cells half the CI size.
-// The first one FAILS at present (docs/validation.md): Cp_max 7.36 and a force slope of 19.96,
-// against 13.88 for the 1 mm whole-domain CI case, so this configuration has a fault still to find.
+// The first one has not yet run to its end in its present form (docs/validation.md): with the far
+// field at 3 c and 1.5 c it gave Cp_max 7.36 and a force slope of 19.96 (the inlets confined the
+// flow); with the far field at 11 c and 8 c, 2 mm and 1 mm cells give 14.0-14.5, and the 0.5 mm
+// run slows down as the air next to the separated jet speeds up (dt 4e-6 s at t = 0.037 s, after
+// 75 min on one thread): budget 3 hours or more on two threads.
 #include "solver/simulation.hpp"
 #include "tests/unit/wedge_cases.hpp"
 
@@ -121,7 +124,8 @@ TEST(WedgeEntryLong, ConstantSpeedPeakPressureFollowsZhaoFaltinsen) {
             << k / rho << ", R^2 " << r2 << "; " << sim.grid().interior_cells() << " cells\n";
   // Issue 6: Cp_max within 5% of the similarity solution's 6.927; F/(rho V^3 t) within 10% of
   // 14.2 (the mean of the ratio the issue names: the slope of a fit over a window is thrown by a
-  // transient of a few per cent, as the jet leaves the wall, that the mean is not); linear growth.
+  // transient of a few per cent, seen on 1 mm cells as the jet leaves the wall, that the mean is
+  // not); linear growth.
   EXPECT_NEAR(mean, 6.927, 0.05 * 6.927);
   EXPECT_NEAR(ratio, 14.2, 1.42);
   EXPECT_GT(r2, 0.98);
