@@ -69,6 +69,10 @@ TEST(WedgeEntryLong, ConstantSpeedPeakPressureFollowsZhaoFaltinsen) {
     if (std::isnan(s.contact_time())) return;
     t_after.push_back(s.time() - s.contact_time());
     force.push_back(st.loads.force[2] / s.body()->span());
+    // A progress line every 250 steps: the run takes hours.
+    if (t_after.size() % 250 == 0)
+      std::cout << "[ wedge long ] t = " << s.time() << " s of " << c.time.end << ", step "
+                << t_after.size() << " after contact, F/(rho V^3 t) = " << 2 * force.back() / (c.fluids.water_density * t_after.back()) << std::endl;
     if (s.time() < 0.5 * c.time.end) return;
     const auto& surface = s.body()->geometry().surface;
     if (cells.extent(0) == 0) {
