@@ -114,14 +114,16 @@ inline void correct_velocity(const GridMetric& metric, const IndexBox& box, int 
 // Largest cell Courant number sum_c |u_c - u_grid,c| dt / dx_c with |u_c| the larger of the two
 // faces of the cell.
 inline Real max_courant(const GridMetric& metric, const IndexBox& cells, const FaceField& u, Real dt,
-                        const Frame& frame) {
+                        const Frame& frame, const CellField& alpha = CellField(), Real min_alpha = 0) {
   const GridMetric g = metric;
+  const bool select = alpha.extent(0) > 0;
   const View3 ux = u.x, uy = u.y, uz = u.z;
   const Frame f = frame;
   Real co = 0;
   Kokkos::parallel_reduce(
       "diagnostics::courant", policy(cells),
       KOKKOS_LAMBDA(int i, int j, int k, Real& acc) {
+        if (select && alpha(i, j, k) < min_alpha) return;
         Real r[3];
         g.point(-1, i, j, k, r);
         const Real gx = f.velocity_at(r, 0), gy = f.velocity_at(r, 1), gz = f.velocity_at(r, 2);

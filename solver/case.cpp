@@ -402,6 +402,7 @@ Case parse_case(const std::string& text, const std::string& source) {
     tc.dt = t.number("dt", 1e-3, 0, huge, true);
     tc.adaptive = t.boolean("adaptive", false);
     tc.max_courant = t.number("max_courant", 0.5, 0, 10, true);
+    tc.courant_water_only = t.boolean("courant_water_only", false);
     tc.max_interface_courant = t.number("max_interface_courant", tc.max_interface_courant, 0, 1, true);
     tc.dt_min = t.number("dt_min", 1e-8, 0, huge, true);
     tc.dt_max = t.number("dt_max", 1e-2, 0, huge, true);

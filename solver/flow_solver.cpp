@@ -176,6 +176,11 @@ void FlowSolver::momentum_predictor(const kernels::MomentumInputs& in, const Fac
   }
 }
 
+double FlowSolver::max_water_courant(double dt) const {
+  const Frame frame = coupling_ ? coupling_->frame(false) : Frame();
+  return kernels::max_courant(grid_.metric(), grid_.range(Range::interior), f_.velocity, dt, frame, f_.alpha, 0.5);
+}
+
 double FlowSolver::max_courant(double dt) const {
   const Frame frame = coupling_ ? coupling_->frame(false) : Frame();
   return kernels::max_courant(grid_.metric(), grid_.range(Range::interior), f_.velocity, dt, frame);

@@ -46,7 +46,10 @@ std::string fine_constant_speed_wedge() {
     << "[motion]\nmode = \"prescribed\"\nvelocity = [0.0, 0.0, -1.0]\n"
     << "[boundary]\nx_lo = \"symmetry\"\nx_hi = \"velocity_inlet\"\nz_lo = \"velocity_inlet\"\n"
     << "z_hi = \"pressure_outlet\"\n"
+    // The step follows the water's Courant number: the air next to the separated jet reached
+    // about 36 m/s on these cells and drove dt to 4e-6 s (docs/validation.md).
     << "[time]\nend = 0.064\ndt = 1e-5\nadaptive = true\nmax_courant = 0.3\nmax_interface_courant = 0.3\n"
+    << "courant_water_only = true\n"
     << "dt_max = 2e-4\n"
     << "[solver]\nmax_outer = 3\n";
   return s.str();

@@ -55,6 +55,8 @@ TEST(CaseFile, GoodCaseParsesWithDefaults) {
   EXPECT_DOUBLE_EQ(c.fluids.water_density, 998.2);
   EXPECT_EQ(c.output.dir, "runs/t");
   EXPECT_EQ(c.body.type, BodyType::none);
+  EXPECT_FALSE(c.time.courant_water_only);
+  EXPECT_TRUE(parse_case(with("end = 0.1", "end = 0.1\ncourant_water_only = true"), "good.toml").time.courant_water_only);
 }
 
 TEST(CaseFile, UnknownKeyNamesFileLineAndKey) {
