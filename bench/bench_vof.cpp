@@ -8,7 +8,7 @@
 //                   alpha, outflow rate and three gradient components (5 N_c); an axis with one
 //                   cell (y in 2D) has only boundary faces: 2 N_d.
 //   plic_flux:      as hric_flux plus the fluid fraction (6 N_c per axis with more than one cell);
-//                   the plane fit (a bisection of the box-plane cut) is compute, not bytes.
+//                   the plane fit (Newton on the box-plane cut) is compute, not bytes.
 //   update:         alpha read and written, fluid fraction (3 N_c), face flux and limited water
 //                   flux on every face (2 sum N_d).
 //   green_gauss:    alpha (N_c), node values written then read (2 N_nodes), gradient (3 N_c).

@@ -25,42 +25,45 @@ KOKKOS_INLINE_FUNCTION Real positive_square(Real x) { return x > 0 ? x * x : Rea
 KOKKOS_INLINE_FUNCTION Real positive_part(Real x) { return x > 0 ? x : Real(0); }
 
 // Fraction of a box with extents a[0] >= a[1] >= a[2] >= 0 along the plane normal (a_i = |n_i| w_i)
-// lying below n . x = u, with u measured from the box's lowest corner (0 <= u <= sum a).
-// Inclusion-exclusion over the corners, reduced to 2D and 1D when the smaller extents vanish.
-KOKKOS_INLINE_FUNCTION Real box_fraction_below(Real u, Real a0, Real a1, Real a2) {
+// lying below n . x = u, with u measured from the box's lowest corner (0 <= u <= sum a), and its
+// derivative d/du into `slope` (the cut's area over the volume, per unit of n). Inclusion-exclusion
+// over the corners, reduced to 2D and 1D when the smaller extents vanish.
+KOKKOS_INLINE_FUNCTION Real box_fraction_below(Real u, Real a0, Real a1, Real a2, Real& slope) {
+  slope = 0;
   const Real total = a0 + a1 + a2;
   if (!(total > 0)) return Real(0.5);
   if (u <= 0) return Real(0);
   if (u >= total) return Real(1);
   const Real eps = Real(1e-6) * total;
+  // The corner offsets u - (sum of a subset of the extents), each with its inclusion-exclusion sign.
+  const Real corner[8] = {u, u - a0, u - a1, u - a2, u - a0 - a1, u - a0 - a2, u - a1 - a2, u - total};
+  const Real sign[8] = {1, -1, -1, -1, 1, 1, 1, -1};
   if (a2 > eps) {
-    const Real s = positive_cube(u) - positive_cube(u - a0) - positive_cube(u - a1) - positive_cube(u - a2) +
-                   positive_cube(u - a0 - a1) + positive_cube(u - a0 - a2) + positive_cube(u - a1 - a2) -
-                   positive_cube(u - total);
-    return s / (6 * a0 * a1 * a2);
+    Real cubes = 0, squares = 0;
+    for (int c = 0; c < 8; ++c) {
+      cubes += sign[c] * positive_cube(corner[c]);
+      squares += sign[c] * positive_square(corner[c]);
+    }
+    slope = squares / (2 * a0 * a1 * a2);
+    return cubes / (6 * a0 * a1 * a2);
   }
-  if (a1 > eps) {
-    const Real s = positive_square(u) - positive_square(u - a0) - positive_square(u - a1) + positive_square(u - a0 - a1);
-    return s / (2 * a0 * a1);
+  if (a1 > eps) {  // the corners without a2: u, u - a0, u - a1, u - a0 - a1
+    const int use[4] = {0, 1, 2, 4};
+    Real squares = 0, parts = 0;
+    for (int c : use) {
+      squares += sign[c] * positive_square(corner[c]);
+      parts += sign[c] * positive_part(corner[c]);
+    }
+    slope = parts / (a0 * a1);
+    return squares / (2 * a0 * a1);
   }
+  slope = 1 / a0;
   return u / a0;
 }
 
-// d/du of box_fraction_below: the cut's area over the volume, per unit of n (same reductions).
-KOKKOS_INLINE_FUNCTION Real box_fraction_slope(Real u, Real a0, Real a1, Real a2) {
-  const Real total = a0 + a1 + a2;
-  if (!(total > 0) || u <= 0 || u >= total) return Real(0);
-  const Real eps = Real(1e-6) * total;
-  if (a2 > eps) {
-    const Real s = positive_square(u) - positive_square(u - a0) - positive_square(u - a1) - positive_square(u - a2) +
-                   positive_square(u - a0 - a1) + positive_square(u - a0 - a2) + positive_square(u - a1 - a2) -
-                   positive_square(u - total);
-    return s / (2 * a0 * a1 * a2);
-  }
-  if (a1 > eps) {
-    return (positive_part(u) - positive_part(u - a0) - positive_part(u - a1) + positive_part(u - a0 - a1)) / (a0 * a1);
-  }
-  return 1 / a0;
+KOKKOS_INLINE_FUNCTION Real box_fraction_below(Real u, Real a0, Real a1, Real a2) {
+  Real slope;
+  return box_fraction_below(u, a0, a1, a2, slope);
 }
 
 // Offset s of the plane n . (x - x_P) = s below which a box of widths w holds the fraction alpha
@@ -76,16 +79,15 @@ KOKKOS_INLINE_FUNCTION Real settled_plane_offset(Real alpha, const Real n[3], co
   if (alpha >= 1) return Real(0.5) * total;
   Real lo = 0, hi = total, u = alpha * total;
   for (int it = 0; it < 100 && hi - lo > Real(1e-14) * total; ++it) {
-    const Real r = box_fraction_below(u, a[0], a[1], a[2]) - alpha;
+    Real slope;
+    const Real r = box_fraction_below(u, a[0], a[1], a[2], slope) - alpha;
     if (r == 0) break;
     if (r < 0)
       lo = u;
     else
       hi = u;
-    const Real slope = box_fraction_slope(u, a[0], a[1], a[2]);
+    // Newton's step where it stays strictly inside the bracket; otherwise halve.
     Real next = slope > 0 ? u - r / slope : Real(0.5) * (lo + hi);
-    // Newton's step only while it stays strictly inside the bracket and shrinks the residual's
-    // interval; otherwise halve.
     if (!(next > lo && next < hi)) next = Real(0.5) * (lo + hi);
     if (kmath::abs(next - u) < Real(1e-15) * total) {
       u = next;

@@ -19,6 +19,7 @@
 #pragma once
 
 #include "kernels/plane_cut.hpp"
+#include "kernels/projection.hpp"
 #include "kernels/vof.hpp"
 
 namespace plunge::kernels {
@@ -74,11 +75,7 @@ KOKKOS_INLINE_FUNCTION Real plic_antidiffusive_water(int d, int i, int j, int k,
   const int nc[3] = {c[0] + step * di, c[1] + step * dj, c[2] + step * dk};
   if (fluid_fraction(nc[0], nc[1], nc[2]) < 1)
     return boundary ? Real(0) : hric_antidiffusive_water(d, i, j, k, g, alpha, flux, outflow_rate, grad, dt, p);
-  const int idx[3] = {i, j, k};
-  Real area = 1;
-  for (int e = 0; e < 3; ++e)
-    if (e != d) area *= g.width[e](idx[e]);
-  const Real width = kmath::abs(f) * dt / area;
+  const Real width = kmath::abs(f) * dt / face_area(g, d, i, j, k);
   const Real a_c = alpha(c[0], c[1], c[2]);
   return f * dt * (plic_face_value(c, nc, d, f > 0 ? 1 : -1, width, g, alpha, grad, tolerance) - a_c);
 }

@@ -176,14 +176,10 @@ void FlowSolver::momentum_predictor(const kernels::MomentumInputs& in, const Fac
   }
 }
 
-double FlowSolver::max_water_courant(double dt) const {
+double FlowSolver::max_courant(double dt, bool water_only) const {
   const Frame frame = coupling_ ? coupling_->frame(false) : Frame();
-  return kernels::max_courant(grid_.metric(), grid_.range(Range::interior), f_.velocity, dt, frame, f_.alpha, 0.5);
-}
-
-double FlowSolver::max_courant(double dt) const {
-  const Frame frame = coupling_ ? coupling_->frame(false) : Frame();
-  return kernels::max_courant(grid_.metric(), grid_.range(Range::interior), f_.velocity, dt, frame);
+  return kernels::max_courant(grid_.metric(), grid_.range(Range::interior), f_.velocity, dt, frame,
+                              water_only ? f_.alpha : CellField(), 0.5);
 }
 
 StepStats FlowSolver::step(double dt, double dt_previous, bool first) {

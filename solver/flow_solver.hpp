@@ -76,8 +76,7 @@ class FlowSolver {
   void initialise();
   // Advances the fields from t to t + dt; `first` selects BDF1 (no u^{n-1} yet).
   StepStats step(double dt, double dt_previous, bool first);
-  double max_courant(double dt) const;
-  double max_water_courant(double dt) const;  // over cells with alpha >= 0.5
+  double max_courant(double dt, bool water_only = false) const;  // water_only: cells with alpha >= 0.5
   // Pressure plus viscous loads on the body, with the body moving as `frame` says; the viscous
   // part alone into *viscous when given.
   kernels::BodyLoads loads(const Frame& frame, kernels::BodyLoads* viscous = nullptr) const;

@@ -55,7 +55,7 @@ double Simulation::next_dt(double dt) const {
   const TimeControl& tc = case_.time;
   if (!tc.adaptive) return tc.dt;
   // Aim at the Courant bound, growing by at most 20% a step so BDF2 stays smooth.
-  const double co = tc.courant_water_only ? flow_->max_water_courant(dt) : flow_->max_courant(dt);
+  const double co = flow_->max_courant(dt, tc.courant_water_only);
   double target = co > 0 ? dt * tc.max_courant / co : tc.dt_max;
   target = std::min(target, 1.2 * dt);
   return std::clamp(target, tc.dt_min, tc.dt_max);

@@ -23,31 +23,28 @@ using namespace plunge;
 using namespace plunge::solver;
 
 using plunge::validation::max_velocity_over_run;
-using plunge::validation::moving_still_water;
+using plunge::validation::pitching_still_water;
 
 namespace {
-double pitching_still_water(const char* scheme, int cells, double dt_max) {
+double pitching_max_velocity(const char* scheme, int cells, double dt_max) {
   return max_velocity_over_run(
-      moving_still_water("pitch_rate = 0.5",
-                         "x_lo = \"velocity_inlet\"\nx_hi = \"velocity_inlet\"\nz_lo = \"velocity_inlet\"\n"
-                         "z_hi = \"pressure_outlet\"",
-                         0.2, cells, std::string("vof_scheme = \"") + scheme + "\"", dt_max));
+      pitching_still_water(cells, std::string("vof_scheme = \"") + scheme + "\"", dt_max));
 }
 }  // namespace
 
 TEST(MovingMeshLong, PitchingGridKeepsStillWaterStill) {
   // dt_max = 5e-4 s: at 2e-3 s the PLIC error on 160^2 cells is 8.3e-4 m/s against 2.5e-4 here
-  // (a splitting error of the sub-stepped transport at the open sides); on 40^2 cells it does not
+  // (a time-step error, largest in the boundary column at the open sides); on 40^2 cells it does not
   // depend on dt (8.7e-4 at 2e-3, 5e-4 and 2.5e-4 s at the end of the run).
   std::vector<double> plic;
   for (int cells : {40, 80, 160, 320}) {
-    plic.push_back(pitching_still_water("plic", cells, 5e-4));
+    plic.push_back(pitching_max_velocity("plic", cells, 5e-4));
     std::cout << "[ moving mesh ] pitching 0.5 rad/s, PLIC, " << cells << "^2 cells: max |u| = " << plic.back()
               << " m/s\n";
   }
   for (int cells : {40, 160})
     std::cout << "[ moving mesh ] pitching 0.5 rad/s, HRIC, " << cells
-              << "^2 cells: max |u| = " << pitching_still_water("hric", cells, 5e-4) << " m/s\n";
+              << "^2 cells: max |u| = " << pitching_max_velocity("hric", cells, 5e-4) << " m/s\n";
   // Issue 6: max absolute |u| below 1e-3 m/s, on the finer grids; and an error that falls with
   // the cell size, as a transport error should.
   EXPECT_LT(plic[2], 1e-3);

@@ -27,6 +27,15 @@ inline std::string moving_still_water(const std::string& motion, const std::stri
   return s.str();
 }
 
+// The rotation case: pitching nose-up at 0.5 rad/s for 0.2 s about the origin on the free
+// surface, inlets on the bottom and both sides, an outlet on top.
+inline std::string pitching_still_water(int cells = 40, const std::string& solver = "", double dt_max = 2e-3) {
+  return moving_still_water("pitch_rate = 0.5",
+                            "x_lo = \"velocity_inlet\"\nx_hi = \"velocity_inlet\"\nz_lo = \"velocity_inlet\"\n"
+                            "z_hi = \"pressure_outlet\"",
+                            0.2, cells, solver, dt_max);
+}
+
 inline double max_velocity_over_run(const std::string& text, double* seconds = nullptr) {
   const solver::Case c = solver::parse_case(text, "moving_still_water");
   solver::Simulation sim(c);

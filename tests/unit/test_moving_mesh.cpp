@@ -13,6 +13,7 @@ using namespace plunge::solver;
 
 using plunge::validation::max_velocity_over_run;
 using plunge::validation::moving_still_water;
+using plunge::validation::pitching_still_water;
 
 TEST(MovingMesh, GalileanInvarianceHorizontal) {
   // Moving towards +x: an inlet ahead (x_hi) and below, outlets behind (x_lo) and on top.
@@ -44,11 +45,7 @@ TEST(MovingMesh, PitchingFrameTermsWithTheInterfaceHeldLevel) {
   // transport error (long.MovingMeshLong.PitchingGridKeepsStillWaterStill has the transport too).
   // The bound, 1e-3 m/s; with the arithmetic mean as the gravity face density the air
   // takes 0.32 m/s here.
-  const std::string text = moving_still_water("pitch_rate = 0.5",
-                                              "x_lo = \"velocity_inlet\"\nx_hi = \"velocity_inlet\"\n"
-                                              "z_lo = \"velocity_inlet\"\nz_hi = \"pressure_outlet\"",
-                                              0.2) +
-                           "vof = \"undisturbed\"\n";
+  const std::string text = pitching_still_water(40, "vof = \"undisturbed\"");
   const double worst = max_velocity_over_run(text);
   std::cout << "[ moving mesh ] pitching 0.5 rad/s, interface held level: max |u| = " << worst << " m/s\n";
   EXPECT_LT(worst, 1e-3);
@@ -62,10 +59,7 @@ TEST(MovingMesh, PitchingGridKeepsStillWaterStillWithPlic) {
   // 5e-4 s, and the geometric PLIC face value: HRIC's tail behind the sliding interface moves the
   // water at 1e-2 m/s and more, on every grid (long.MovingMeshLong.PitchingGridKeepsStillWaterStill
   // has the grid sequence of both). The bound, 1e-3 m/s.
-  const std::string text = moving_still_water("pitch_rate = 0.5",
-                                              "x_lo = \"velocity_inlet\"\nx_hi = \"velocity_inlet\"\n"
-                                              "z_lo = \"velocity_inlet\"\nz_hi = \"pressure_outlet\"",
-                                              0.2, 80, "vof_scheme = \"plic\"", 5e-4);
+  const std::string text = pitching_still_water(80, "vof_scheme = \"plic\"", 5e-4);
   const double worst = max_velocity_over_run(text);
   std::cout << "[ moving mesh ] pitching 0.5 rad/s, PLIC, 80^2 cells: max |u| = " << worst << " m/s\n";
   EXPECT_LT(worst, 1e-3);
