@@ -403,6 +403,11 @@ Case parse_case(const std::string& text, const std::string& source) {
     tc.adaptive = t.boolean("adaptive", false);
     tc.max_courant = t.number("max_courant", 0.5, 0, 10, true);
     tc.courant_water_only = t.boolean("courant_water_only", false);
+    tc.max_air_courant = t.number("max_air_courant", std::max(tc.max_air_courant, tc.max_courant), 0, 10, true);
+    if (tc.courant_water_only && tc.max_air_courant < tc.max_courant)
+      t.fail_at(t.node("max_air_courant"), "max_air_courant",
+                "= " + fmt(tc.max_air_courant) + " is below max_courant = " + fmt(tc.max_courant) +
+                    " (the all-cell bound must be the looser one)");
     tc.max_interface_courant = t.number("max_interface_courant", tc.max_interface_courant, 0, 1, true);
     tc.dt_min = t.number("dt_min", 1e-8, 0, huge, true);
     tc.dt_max = t.number("dt_max", 1e-2, 0, huge, true);

@@ -88,6 +88,7 @@ struct TimeControl {
   bool adaptive = false;
   double max_courant = 0.5;            // flow Courant number bound (adaptive)
   bool courant_water_only = false;     // the bound over cells with alpha >= 0.5 only
+  double max_air_courant = 0.5;        // with courant_water_only: the bound over all cells
   double max_interface_courant = 0.3;  // VOF sub-cycling bound (docs/hric.md: 0.3 keeps HRIC sharp)
   double dt_min = 1e-8, dt_max = 1e-2;  // s
   long max_steps = 0;                  // 0: no cap

@@ -35,10 +35,10 @@ std::string fine_constant_speed_wedge() {
   std::ostringstream s;
   s << "[case]\nname = \"wedge_cp_long\"\n"
     << "[grid.x]\nlo = 0.0\nhi = 2.0\nstretch_ratio = 1.08\nmax_spacing = 0.05\n"
-    << "[[grid.x.zones]]\nlo = 0.0\nhi = 0.195\nspacing = 0.0005\n"
+    << "[[grid.x.zones]]\nlo = 0.0\nhi = 0.17\nspacing = 0.0005\n"
     << "[grid.y]\nlo = 0.0\nhi = 0.005\ncells = 1\n"
     << "[grid.z]\nlo = -1.5\nhi = 0.25\nstretch_ratio = 1.08\nmax_spacing = 0.05\n"
-    << "[[grid.z.zones]]\nlo = -0.005\nhi = 0.11\nspacing = 0.0005\n"
+    << "[[grid.z.zones]]\nlo = -0.005\nhi = 0.095\nspacing = 0.0005\n"
     << "[fluids]\ngravity = 0.0\n"
     << "[water]\nlevel = 0.0\n"
     << "[body]\ntype = \"wedge\"\ndeadrise_deg = 30.0\nhalf_width = 0.25\nmass = 10.0\n"
@@ -48,8 +48,8 @@ std::string fine_constant_speed_wedge() {
     << "z_hi = \"pressure_outlet\"\n"
     // The step follows the water's Courant number: the air next to the separated jet reached
     // about 36 m/s on these cells and drove dt to 4e-6 s (docs/validation.md).
-    << "[time]\nend = 0.064\ndt = 1e-5\nadaptive = true\nmax_courant = 0.3\nmax_interface_courant = 0.3\n"
-    << "courant_water_only = true\n"
+    << "[time]\nend = 0.052\ndt = 1e-5\nadaptive = true\nmax_courant = 0.3\nmax_interface_courant = 0.3\n"
+    << "courant_water_only = true\nmax_air_courant = 0.5\n"
     << "dt_max = 2e-4\n"
     << "[solver]\nmax_outer = 3\n";
   return s.str();

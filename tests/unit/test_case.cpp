@@ -57,6 +57,12 @@ TEST(CaseFile, GoodCaseParsesWithDefaults) {
   EXPECT_EQ(c.body.type, BodyType::none);
   EXPECT_FALSE(c.time.courant_water_only);
   EXPECT_TRUE(parse_case(with("end = 0.1", "end = 0.1\ncourant_water_only = true"), "good.toml").time.courant_water_only);
+  EXPECT_DOUBLE_EQ(c.time.max_air_courant, 0.5);
+}
+
+TEST(CaseFile, AirCourantBoundMustBeTheLooserOne) {
+  EXPECT_EQ(error_of(with("end = 0.1", "end = 0.1\ncourant_water_only = true\nmax_air_courant = 0.2")),
+            "bad.toml:18: time.max_air_courant: = 0.2 is below max_courant = 0.5 (the all-cell bound must be the looser one)");
 }
 
 TEST(CaseFile, UnknownKeyNamesFileLineAndKey) {
