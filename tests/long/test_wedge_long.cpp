@@ -3,11 +3,8 @@
 //    the Zhao-Faltinsen similarity solution, Cp_max = 6.927, with the wetted half-width c at
 //    about 300 cells (the jet root is thin);
 //  - the free fall of cases/wedge_drop_half.toml on cells half the CI size.
-// The first one has not yet run to its end in its present form (docs/validation.md): with the far
-// field at 3 c and 1.5 c it gave Cp_max 7.36 and a force slope of 19.96 (the inlets confined the
-// flow); with the far field at 11 c and 8 c, 2 mm and 1 mm cells give 14.0-14.5, and the 0.5 mm
-// run slows down as the air next to the separated jet speeds up (dt 4e-6 s at t = 0.037 s, after
-// 75 min on one thread): budget 3 hours or more on two threads.
+// The first one takes about 80 min on two threads (docs/validation.md): its step follows the
+// water's Courant number, with the air's held below 0.5 (at 0.9 the SIMPLE loop diverged).
 #include "solver/simulation.hpp"
 #include "tests/unit/wedge_cases.hpp"
 
@@ -24,13 +21,14 @@ using namespace plunge;
 using namespace plunge::solver;
 
 namespace {
-// The 30-degree wedge at 1 m/s on the half domain x >= 0, 0.5 mm cells over x < 0.195 m and the
-// band the water rises through in grid axes (z from the keel to past the jet root, which ends at
-// about 0.10 m), run to 62 mm of penetration: c reaches about 0.17 m = 350 cells. The far field
-// sits 11 c to the side and 8 c below the keel at the end: the inlets hold the absolute velocity
-// at zero, which acts as a wall, and with the side at 0.5 m and the bottom at 0.25 m below the
-// keel (about 3 c and 1.5 c) the force grew faster than linearly (F/(rho V^3 t) 13.8, 15.8,
-// 18.4, 22.3 over the four quarters of a 2 mm run, against 13.4, 13.9, 14.2, 14.9 here).
+// The 30-degree wedge at 1 m/s on the half domain x >= 0, 0.5 mm cells over x < 0.17 m and the
+// band the water rises through in grid axes (z from the keel to past the jet root), run to 50 mm
+// of penetration: c reaches about 2.7 V t = 0.136 m = 270 cells (Wagner's pi/2 V t / tan(beta)),
+// and over the last fifth, where Cp_max is taken, 220-270 cells. The far field sits 14 c to the
+// side and 11 c below the keel at the end: the inlets hold the absolute velocity at zero, which
+// acts as a wall, and with the side at 0.5 m and the bottom at 0.25 m below the keel (about 3 c and
+// 1.5 c) the force grew faster than linearly (F/(rho V^3 t) 13.8, 15.8, 18.4, 22.3 over the four
+// quarters of a 2 mm run, against 13.4, 13.9, 14.2, 14.9 with this far field).
 std::string fine_constant_speed_wedge() {
   std::ostringstream s;
   s << "[case]\nname = \"wedge_cp_long\"\n"
@@ -47,7 +45,8 @@ std::string fine_constant_speed_wedge() {
     << "[boundary]\nx_lo = \"symmetry\"\nx_hi = \"velocity_inlet\"\nz_lo = \"velocity_inlet\"\n"
     << "z_hi = \"pressure_outlet\"\n"
     // The step follows the water's Courant number: the air next to the separated jet reached
-    // about 36 m/s on these cells and drove dt to 4e-6 s (docs/validation.md).
+    // about 36 m/s on these cells and drove dt to 4e-6 s; the air's own Courant number stays below
+    // 0.5, since at 0.9 the SIMPLE residual doubled each step (docs/validation.md).
     << "[time]\nend = 0.052\ndt = 1e-5\nadaptive = true\nmax_courant = 0.3\nmax_interface_courant = 0.3\n"
     << "courant_water_only = true\nmax_air_courant = 0.5\n"
     << "dt_max = 2e-4\n"
