@@ -3,8 +3,10 @@
 //    the Zhao-Faltinsen similarity solution, Cp_max = 6.927, with the wetted half-width c at
 //    about 300 cells (the jet root is thin);
 //  - the free fall of cases/wedge_drop_half.toml on cells half the CI size.
-// The first one takes about 80 min on two threads (docs/validation.md): its step follows the
-// water's Courant number, with the air's held below 0.5 (at 0.9 the SIMPLE loop diverged).
+// The first one takes 51 min on two threads and fails (docs/validation.md, "Not yet validated"):
+// Cp_max is within 1% of 6.927 while the flow is self-similar, to t = 0.034 s, and goes unsteady
+// after (a transient at t = 0.040-0.044 s, seen on 1 mm cells too). Its step follows the water's
+// Courant number, with the air's held below 0.5 (at 0.9 the SIMPLE loop diverged).
 #include "solver/simulation.hpp"
 #include "tests/unit/wedge_cases.hpp"
 
