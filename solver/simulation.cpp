@@ -59,7 +59,7 @@ double Simulation::next_dt(double dt) const {
   double target = co > 0 ? dt * tc.max_courant / co : tc.dt_max;
   if (tc.courant_water_only) {
     // The air still bounds the step, more loosely: at an air Courant number of 0.9 the SIMPLE
-    // loop of the 0.5 mm wedge (3 outer iterations) diverged within ten steps (docs/validation.md).
+    // loop of the 0.5 mm wedge (3 outer iterations) diverged 13 steps later (docs/validation.md).
     const double co_all = flow_->max_courant(dt, false);
     if (co_all > 0) target = std::min(target, dt * tc.max_air_courant / co_all);
   }
