@@ -27,6 +27,7 @@ struct MomentumInputs {
   CellField rho, mu, p;
   Real gravity[3];        // in grid axes [m/s^2]
   FaceField rho_g;        // face weights rho_g,f (kernels/gravity_density.hpp); empty: rho_f
+  FaceField aperture;     // open-area fraction of the faces (cut cells); empty: all open
   Frame frame;            // motion of the mesh: convection uses u - u_grid, rotation adds omega x u
   Real c0, c1, c2;        // BDF coefficients
   Real inv_dt;
@@ -43,6 +44,13 @@ struct MomentumRow {
 // Value of component c at (i, j, k) shifted by `o` along axis a.
 KOKKOS_INLINE_FUNCTION Real at(const View3& v, int i, int j, int k, int a, int o) {
   return v(i + (a == 0) * o, j + (a == 1) * o, k + (a == 2) * o);
+}
+
+// Whether the u_c face shifted by `o` along axis a lies inside a body (aperture 0). Such a face
+// holds the body's velocity (projection.hpp, enforce_closed_faces), which is a wall value, not an
+// upwind value: no water is carried out of the wall.
+KOKKOS_INLINE_FUNCTION bool closed_face(const MomentumInputs& in, int c, int i, int j, int k, int a, int o) {
+  return in.aperture.x.data() && at(in.aperture[c], i, j, k, a, o) <= 0;
 }
 
 // Distance from the u_c point at index idx along axis a to its neighbour on side s (-1, +1), and
@@ -108,18 +116,28 @@ KOKKOS_INLINE_FUNCTION MomentumRow momentum_row(const MomentumInputs& in, int c,
     // Convection: implicit upwind, explicit second-order-upwind correction from u^k.
     const Real vel = velocity_at_face(in, c, a, i, j, k) - in.frame.velocity_at(r, a);
     const Real up = at(u, i, j, k, a, 0);
-    if (vel > 0) {
+    // Next to a cut-cell wall (the upwind face inside the body) the convection along a is dropped,
+    // as a finite-volume balance would have it: the wall face carries no flux, and the water comes
+    // from the other axes. Taking the body's velocity as the upwind value instead acts as a drag
+    // of u^2/h on the first fluid face along a slanted wall (25000 m/s^2 for a 5 m/s jet on 1 mm
+    // cells), which tore a wedge's jet off the wall at its root (docs/validation.md). With the
+    // second upwind face in the body, the scheme falls back to first order.
+    if (vel > 0 && !closed_face(in, c, i, j, k, a, -1)) {
       row.ap += vel / hm;
       row.anb[2 * a] += vel / hm;
-      const Real hmm = neighbour_distance(g, c, a, idx[a] - 1, -1);
-      const Real sou = one_sided_derivative(up, at(u, i, j, k, a, -1), at(u, i, j, k, a, -2), hm, hmm, 1);
-      row.src -= vel * (sou - (up - at(u, i, j, k, a, -1)) / hm);
-    } else if (vel < 0) {
+      if (!closed_face(in, c, i, j, k, a, -2)) {
+        const Real hmm = neighbour_distance(g, c, a, idx[a] - 1, -1);
+        const Real sou = one_sided_derivative(up, at(u, i, j, k, a, -1), at(u, i, j, k, a, -2), hm, hmm, 1);
+        row.src -= vel * (sou - (up - at(u, i, j, k, a, -1)) / hm);
+      }
+    } else if (vel < 0 && !closed_face(in, c, i, j, k, a, 1)) {
       row.ap -= vel / hp;
       row.anb[2 * a + 1] -= vel / hp;
-      const Real hpp = neighbour_distance(g, c, a, idx[a] + 1, +1);
-      const Real sou = one_sided_derivative(up, at(u, i, j, k, a, 1), at(u, i, j, k, a, 2), hp, hpp, -1);
-      row.src -= vel * (sou - (at(u, i, j, k, a, 1) - up) / hp);
+      if (!closed_face(in, c, i, j, k, a, 2)) {
+        const Real hpp = neighbour_distance(g, c, a, idx[a] + 1, +1);
+        const Real sou = one_sided_derivative(up, at(u, i, j, k, a, 1), at(u, i, j, k, a, 2), hp, hpp, -1);
+        row.src -= vel * (sou - (at(u, i, j, k, a, 1) - up) / hp);
+      }
     }
 
     // Diffusion of u_c along a: viscosities at the two faces of the u_c control volume.

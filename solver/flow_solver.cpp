@@ -265,6 +265,7 @@ StepStats FlowSolver::step(double dt, double dt_previous, bool first) {
     in.p = f_.pressure;
     for (int a = 0; a < 3; ++a) in.gravity[a] = gravity_[a];
     in.rho_g = rho_g_;
+    in.aperture = f_.aperture;
     in.frame = frame_end;
     in.c0 = c0;
     in.c1 = c1;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <vector>
 
 using namespace plunge;
 using namespace plunge::solver;
@@ -100,4 +101,70 @@ TEST(MomentumOperator, SecondOrderConsistencyOnAManufacturedFlow) {
   EXPECT_GT(order_x, 1.7);
   EXPECT_GT(order_z, 1.7);
   EXPECT_LT(fine.ex, 0.02);
+}
+
+namespace {
+// Row residuals (the convection of u_x) along the line j, k of a uniform stream u_x = 1 m/s, at
+// rest inside a body that closes the u_x faces below padded index i_wall (they hold the body's
+// velocity, 0, as projection.hpp's enforce_closed_faces sets them).
+std::vector<double> stream_off_a_wall(bool pass_apertures, int& i_wall) {
+  AxisSpec ax, ay;
+  ax.lo = 0, ax.hi = 1, ax.cells = 16;
+  ay.lo = 0, ay.hi = 0.01, ay.cells = 1;
+  Grid grid(ax, ay, ax);
+  FaceField u = grid.make_face_field("test::u"), aperture = grid.make_face_field("test::aperture");
+  CellField rho = grid.make_cell_field("test::rho"), mu = grid.make_cell_field("test::mu"),
+            p = grid.make_cell_field("test::p");
+  Kokkos::deep_copy(rho, 1.0);
+  Kokkos::deep_copy(aperture.x, 1.0);
+  Kokkos::deep_copy(aperture.y, 1.0);
+  Kokkos::deep_copy(aperture.z, 1.0);
+  const IndexBox box = grid.faces(0);
+  i_wall = box.begin[0] + 5;
+  auto hu = Kokkos::create_mirror_view(u.x), ha = Kokkos::create_mirror_view(aperture.x);
+  Kokkos::deep_copy(ha, aperture.x);
+  for (size_t i = 0; i < hu.extent(0); ++i)
+    for (size_t j = 0; j < hu.extent(1); ++j)
+      for (size_t k = 0; k < hu.extent(2); ++k) {
+        const bool closed = int(i) < i_wall;
+        hu(i, j, k) = closed ? 0.0 : 1.0;
+        if (closed) ha(i, j, k) = 0;
+      }
+  Kokkos::deep_copy(u.x, hu);
+  Kokkos::deep_copy(aperture.x, ha);
+
+  kernels::MomentumInputs in;
+  in.g = grid.metric();
+  in.uk = u, in.un = u, in.unm1 = u;
+  in.rho = rho, in.mu = mu, in.p = p;
+  for (int a = 0; a < 3; ++a) in.gravity[a] = 0;
+  if (pass_apertures) in.aperture = aperture;
+  in.c0 = 1, in.c1 = -1, in.c2 = 0, in.inv_dt = 1e3, in.relax = 1, in.is_2d = 1;
+  View3 r("test::residual", u.x.extent(0), u.x.extent(1), u.x.extent(2));
+  kernels::momentum_row_residual(in, 0, box, u.x, r);
+  auto hr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), r);
+  const int j = box.begin[1], k = (box.begin[2] + box.end[2]) / 2;
+  std::vector<double> out;
+  for (int i = i_wall; i < box.end[0] - 2; ++i) out.push_back(hr(i, j, k));
+  return out;
+}
+}  // namespace
+
+// A face inside a body holds the wall's velocity, not an upwind value: a stream that leaves a
+// cut-cell wall along x (as the water along a slanted wall does, fed from below) has no
+// convective acceleration. With the closed faces taken as upwind values, the first open face
+// would see the second-order upwind (u . grad) u = u (3 u - 4 * 0 + 0) / (2 h) = 24 m/s^2 here, a
+// drag that tore a wedge's jet off the wall (kernels/momentum.hpp); that control case checks
+// that the test can fail.
+TEST(MomentumOperator, AClosedFaceIsAWallNotAnUpwindValue) {
+  int i_wall = 0;
+  const std::vector<double> with = stream_off_a_wall(true, i_wall), without = stream_off_a_wall(false, i_wall);
+  ASSERT_GE(with.size(), 4u);
+  // Uniform stream: every row's convection is exactly zero, next to the wall (first order, the
+  // second upwind face closed) and away from it.
+  for (size_t n = 0; n < with.size(); ++n) EXPECT_EQ(with[n], 0.0) << "face " << i_wall + int(n);
+  // Control: without the apertures the first open face feels 1.5 u^2 / h = 24 m/s^2 of drag and
+  // the second (3 - 4 + 0) u^2 / (2 h) = -8 m/s^2 (h = 1/16 m, u = 1 m/s).
+  EXPECT_NEAR(without[0], 24.0, 1e-9);
+  EXPECT_NEAR(without[1], -8.0, 1e-9);
 }
