@@ -119,9 +119,9 @@ KOKKOS_INLINE_FUNCTION MomentumRow momentum_row(const MomentumInputs& in, int c,
     // Next to a cut-cell wall (the upwind face inside the body) the convection along a is dropped,
     // as a finite-volume balance would have it: the wall face carries no flux, and the water comes
     // from the other axes. Taking the body's velocity as the upwind value instead acts as a drag
-    // of u^2/h on the first fluid face along a slanted wall (25000 m/s^2 for a 5 m/s jet on 1 mm
-    // cells), which tore a wedge's jet off the wall at its root (docs/validation.md). With the
-    // second upwind face in the body, the scheme falls back to first order.
+    // of 1.5 u^2/h on the first fluid face along a slanted wall (about 4e4 m/s^2 for a 5 m/s jet
+    // on 1 mm cells), which tore a wedge's jet off the wall at its root (docs/validation.md). With
+    // the second upwind face in the body, the scheme falls back to first order.
     if (vel > 0 && !closed_face(in, c, i, j, k, a, -1)) {
       row.ap += vel / hm;
       row.anb[2 * a] += vel / hm;

@@ -3,10 +3,10 @@
 //    the Zhao-Faltinsen similarity solution, Cp_max = 6.927, with the wetted half-width c at
 //    about 300 cells (the jet root is thin);
 //  - the free fall of cases/wedge_drop_half.toml on cells half the CI size.
-// The first one takes 51 min on two threads and fails (docs/validation.md, "Not yet validated"):
-// Cp_max is within 1% of 6.927 while the flow is self-similar, to t = 0.034 s, and goes unsteady
-// after (a transient at t = 0.040-0.044 s, seen on 1 mm cells too). Its step follows the water's
-// Courant number, with the air's held below 0.5 (at 0.9 the SIMPLE loop diverged).
+// The first one takes 70 min on two threads and fails on the force's R^2 alone (docs/validation.md,
+// "Not yet validated"): Cp_max 6.4-6.9 in the tenths of the run to t = 0.047 s, and the flow goes
+// unsteady after, as the jet's head reaches the edge of the 0.5 mm zone. Its step follows the
+// water's Courant number, with the air's held below 0.5 (at 0.9 the SIMPLE loop diverged).
 #include "solver/simulation.hpp"
 #include "tests/unit/wedge_cases.hpp"
 
@@ -132,8 +132,8 @@ TEST(WedgeEntryLong, ConstantSpeedPeakPressureFollowsZhaoFaltinsen) {
             << k / rho << ", R^2 " << r2 << "; " << sim.grid().interior_cells() << " cells\n";
   // Issue 6: Cp_max within 5% of the similarity solution's 6.927; F/(rho V^3 t) within 10% of
   // 14.2 (the mean of the ratio the issue names: the slope of a fit over a window is thrown by a
-  // transient of a few per cent, seen on 1 mm cells as the jet leaves the wall, that the mean is
-  // not); linear growth.
+  // transient of a few per cent, such as the jet's head breaking up late in the run, that the mean
+  // is not); linear growth.
   EXPECT_NEAR(mean, 6.927, 0.05 * 6.927);
   EXPECT_NEAR(ratio, 14.2, 1.42);
   EXPECT_GT(r2, 0.98);
