@@ -31,7 +31,8 @@ namespace {
 // acts as a wall, and with the side at 0.5 m and the bottom at 0.25 m below the keel (about 3 c and
 // 1.5 c) the force grew faster than linearly (F/(rho V^3 t) 13.8, 15.8, 18.4, 22.3 over the four
 // quarters of a 2 mm run, against 13.4, 13.9, 14.2, 14.9 with this far field).
-std::string fine_constant_speed_wedge() {
+// snapshot_interval > 0 adds field snapshots at that interval (for a run that writes its output).
+std::string fine_constant_speed_wedge(double snapshot_interval) {
   std::ostringstream s;
   s << "[case]\nname = \"wedge_cp_long\"\n"
     << "[grid.x]\nlo = 0.0\nhi = 2.0\nstretch_ratio = 1.08\nmax_spacing = 0.05\n"
@@ -53,12 +54,16 @@ std::string fine_constant_speed_wedge() {
     << "courant_water_only = true\nmax_air_courant = 0.5\n"
     << "dt_max = 2e-4\n"
     << "[solver]\nmax_outer = 3\n";
+  if (snapshot_interval > 0) s << "[output]\nsnapshot_interval = " << snapshot_interval << "\n";
   return s.str();
 }
 }  // namespace
 
 TEST(WedgeEntryLong, ConstantSpeedPeakPressureFollowsZhaoFaltinsen) {
-  const Case c = parse_case(fine_constant_speed_wedge(), "wedge_cp_long");
+  // PLUNGE_TEST_OUTPUT names a folder for the run's output (history.csv, and field snapshots every
+  // 2 ms to see the jet's head late in the run), to study it afterwards.
+  const char* out = std::getenv("PLUNGE_TEST_OUTPUT");
+  const Case c = parse_case(fine_constant_speed_wedge(out ? 0.002 : 0.0), "wedge_cp_long");
   Simulation sim(c);  // the body exists once run() has set the case up
   Kokkos::View<int* [3], Kokkos::LayoutRight, Kokkos::HostSpace> cells;
   Kokkos::View<Real* [3], Kokkos::LayoutRight, Kokkos::HostSpace> area;
@@ -67,8 +72,6 @@ TEST(WedgeEntryLong, ConstantSpeedPeakPressureFollowsZhaoFaltinsen) {
   std::vector<double> cp_late, t_after, force;
   std::vector<std::pair<double, double>> cp_history;  // (t, Cp_max) over the second half, printed
   std::ostringstream log;
-  // PLUNGE_TEST_OUTPUT names a folder for the run's output (history.csv), to study it afterwards.
-  const char* out = std::getenv("PLUNGE_TEST_OUTPUT");
   sim.run(out ? out : "", log, [&](const Simulation& s, const StepStats& st) {
     if (std::isnan(s.contact_time())) return;
     t_after.push_back(s.time() - s.contact_time());
