@@ -122,21 +122,17 @@ KOKKOS_INLINE_FUNCTION MomentumRow momentum_row(const MomentumInputs& in, int c,
     // of 1.5 u^2/h on the first fluid face along a slanted wall (about 4e4 m/s^2 for a 5 m/s jet
     // on 1 mm cells), which tore a wedge's jet off the wall at its root (docs/validation.md). With
     // the second upwind face in the body, the scheme falls back to first order.
-    if (vel > 0 && !closed_face(in, c, i, j, k, a, -1)) {
-      row.ap += vel / hm;
-      row.anb[2 * a] += vel / hm;
-      if (!closed_face(in, c, i, j, k, a, -2)) {
-        const Real hmm = neighbour_distance(g, c, a, idx[a] - 1, -1);
-        const Real sou = one_sided_derivative(up, at(u, i, j, k, a, -1), at(u, i, j, k, a, -2), hm, hmm, 1);
-        row.src -= vel * (sou - (up - at(u, i, j, k, a, -1)) / hm);
-      }
-    } else if (vel < 0 && !closed_face(in, c, i, j, k, a, 1)) {
-      row.ap -= vel / hp;
-      row.anb[2 * a + 1] -= vel / hp;
-      if (!closed_face(in, c, i, j, k, a, 2)) {
-        const Real hpp = neighbour_distance(g, c, a, idx[a] + 1, +1);
-        const Real sou = one_sided_derivative(up, at(u, i, j, k, a, 1), at(u, i, j, k, a, 2), hp, hpp, -1);
-        row.src -= vel * (sou - (at(u, i, j, k, a, 1) - up) / hp);
+    // s: the upwind side (-1 below, +1 above along a), h: the distance to the upwind face.
+    const int s = vel > 0 ? -1 : 1;
+    if (vel != 0 && !closed_face(in, c, i, j, k, a, s)) {
+      const Real h = s < 0 ? hm : hp, speed = kmath::abs(vel);
+      row.ap += speed / h;
+      row.anb[2 * a + (s > 0)] += speed / h;
+      if (!closed_face(in, c, i, j, k, a, 2 * s)) {
+        const Real hh = neighbour_distance(g, c, a, idx[a] + s, s);
+        const Real fu = at(u, i, j, k, a, s);
+        const Real sou = one_sided_derivative(up, fu, at(u, i, j, k, a, 2 * s), h, hh, -s);
+        row.src -= vel * (sou - Real(-s) * (up - fu) / h);
       }
     }
 

@@ -5,8 +5,9 @@
 //  - the free fall of cases/wedge_drop_half.toml on cells half the CI size.
 // The first one takes 70 min on two threads and fails on the force's R^2 alone (docs/validation.md,
 // "Not yet validated"): Cp_max 6.4-6.9 in the tenths of the run to t = 0.047 s, and the flow goes
-// unsteady after, as the jet's head reaches the edge of the 0.5 mm zone. Its step follows the
-// water's Courant number, with the air's held below 0.5 (at 0.9 the SIMPLE loop diverged).
+// unsteady after, as the jet's head breaks up (on 1 mm cells a larger zone changes nothing). Its
+// step follows the water's Courant number, with the air's held below 0.5 (at 0.9 the SIMPLE loop
+// diverged).
 #include "solver/simulation.hpp"
 #include "tests/unit/wedge_cases.hpp"
 
