@@ -83,7 +83,7 @@ RigidBodyState initial_state(const RigidBodySettings& settings, const Eigen::Vec
   s.position = origin + s.attitude * settings.centre_of_mass;
   s.velocity = velocity;
   // A pure pitch keeps the body y axis on the inertial one, so w_y (body) = -dtheta/dt.
-  s.omega = Eigen::Vector3d(0, -pitch_rate, 0);
+  s.angular_velocity = Eigen::Vector3d(0, -pitch_rate, 0);
   return s;
 }
 
@@ -126,10 +126,10 @@ RigidBody::RigidBody(const RigidBodySettings& settings, const RigidBodyState& in
   }
   if (s.mode == MotionMode::fixed) {
     state_.velocity.setZero();
-    state_.omega.setZero();
+    state_.angular_velocity.setZero();
   }
   state_.acceleration = translational_acceleration(state_.force);
-  state_.angular_acceleration = angular_acceleration(state_.omega, state_.moment);
+  state_.angular_acceleration = angular_acceleration(state_.angular_velocity, state_.moment);
   initial_ = state_;
   trial_ = state_;
 }
@@ -155,7 +155,7 @@ void RigidBody::set_loads(const Eigen::Vector3d& force_inertial, const Eigen::Ve
   state_.force = force_inertial;
   state_.moment = moment_body;
   state_.acceleration = translational_acceleration(force_inertial);
-  state_.angular_acceleration = angular_acceleration(state_.omega, moment_body);
+  state_.angular_acceleration = angular_acceleration(state_.angular_velocity, moment_body);
   has_trial_ = false;
 }
 
@@ -206,7 +206,7 @@ void RigidBody::advance(const Eigen::Vector3d& force1, const Eigen::Vector3d& mo
     // Constant velocity and a constant body-frame rate: a rotation about a body axis that stays
     // fixed in space, so the exponential is exact.
     s1.position = s0.position + dt * s0.velocity;
-    if (!s0.omega.isZero(0)) s1.attitude = (s0.attitude * rotation_exp(dt * s0.omega)).normalized();
+    if (!s0.angular_velocity.isZero(0)) s1.attitude = (s0.attitude * rotation_exp(dt * s0.angular_velocity)).normalized();
     trial_ = s1;
     has_trial_ = true;
     return;
@@ -225,7 +225,7 @@ void RigidBody::advance(const Eigen::Vector3d& force1, const Eigen::Vector3d& mo
 
   // Rotation, eq (12): implicit midpoint rule, fixed-point iteration on w1.
   const Eigen::Vector3d& L = s.inertia;
-  const Eigen::Vector3d w0 = s0.omega;
+  const Eigen::Vector3d w0 = s0.angular_velocity;
   const Eigen::Vector3d m_mid = 0.5 * (s0.moment + moment1);
   Eigen::Vector3d w1 = w0;
   for (int d = 0; d < 3; ++d)
@@ -255,7 +255,7 @@ void RigidBody::advance(const Eigen::Vector3d& force1, const Eigen::Vector3d& mo
                                std::to_string(s.max_rotation_iterations) + " iterations at t = " + num(s1.time) +
                                " (dt |w| = " + num(dt * w1.norm()) + "; reduce dt)");
   }
-  s1.omega = w1;
+  s1.angular_velocity = w1;
   const Eigen::Vector3d theta = 0.5 * dt * (w0 + w1);
   // A body that does not turn keeps its attitude bit for bit.
   if (!theta.isZero(0)) s1.attitude = (s0.attitude * rotation_exp(theta)).normalized();
@@ -263,7 +263,7 @@ void RigidBody::advance(const Eigen::Vector3d& force1, const Eigen::Vector3d& mo
   s1.acceleration = translational_acceleration(force1);
   s1.angular_acceleration = angular_acceleration(w1, moment1);
   previous_dvdt_ = (s1.velocity - s0.velocity) / dt;
-  previous_dwdt_ = (s1.omega - s0.omega) / dt;
+  previous_dwdt_ = (s1.angular_velocity - s0.angular_velocity) / dt;
   trial_ = s1;
   has_trial_ = true;
 }

@@ -81,7 +81,7 @@ struct RigidBodyState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // centre of mass, inertial [m]
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // centre of mass, inertial [m/s]
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // body -> inertial
-  Eigen::Vector3d omega = Eigen::Vector3d::Zero();     // angular velocity, body axes [rad/s]
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // body axes [rad/s]
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     // fluid force, inertial [N]
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();    // fluid moment about the centre of mass, body axes [N m]
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();          // dv/dt, inertial (eq 11, gravity in)
@@ -141,7 +141,7 @@ class RigidBody {
  private:
   void advance(const Eigen::Vector3d& force1, const Eigen::Vector3d& moment1, double dt);
   Eigen::Vector3d translational_acceleration(const Eigen::Vector3d& force) const;
-  Eigen::Vector3d angular_acceleration(const Eigen::Vector3d& omega, const Eigen::Vector3d& moment) const;
+  Eigen::Vector3d angular_acceleration(const Eigen::Vector3d& angular_velocity, const Eigen::Vector3d& moment) const;
 
   RigidBodySettings settings_;
   RigidBodyState initial_, state_, trial_;

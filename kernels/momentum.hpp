@@ -144,10 +144,10 @@ KOKKOS_INLINE_FUNCTION MomentumRow momentum_row(const MomentumInputs& in, int c,
   {
     const Frame& f = in.frame;
     const int b = (c + 1) % 3, d = (c + 2) % 3;
-    if (f.omega[b] != 0 || f.omega[d] != 0) {
+    if (f.angular_velocity[b] != 0 || f.angular_velocity[d] != 0) {
       const Real ub = (in.is_2d && b == 1) ? Real(0) : velocity_at_face(in, c, b, i, j, k);
       const Real ud = (in.is_2d && d == 1) ? Real(0) : velocity_at_face(in, c, d, i, j, k);
-      row.src -= f.omega[b] * ud - f.omega[d] * ub;
+      row.src -= f.angular_velocity[b] * ud - f.angular_velocity[d] * ub;
     }
   }
 

@@ -185,7 +185,7 @@ inline void discrete_hydrostatic_pressure(const GridMetric& metric, const CellFi
   const int ng = g.ng, nz = g.n[2];
   Kokkos::parallel_for(
       "projection::hydrostatic_pressure",
-      Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2>>({0, 0}, {g.n[0] + 2 * ng, g.n[1] + 2 * ng}),
+      Policy2({0, 0}, {g.n[0] + 2 * ng, g.n[1] + 2 * ng}),
       KOKKOS_LAMBDA(int i, int j) {
         const int top = ng + nz - 1;
         // gz < 0: pressure grows downwards.

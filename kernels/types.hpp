@@ -20,13 +20,13 @@ using IndexList3 = Kokkos::View<int* [3], Kokkos::LayoutRight, MemSpace>;
 using VectorList = Kokkos::View<Real* [3], Kokkos::LayoutRight, MemSpace>;
 
 // Rigid motion of the grid (the global moving mesh, DESIGN.md section 4.4), in grid axes: the
-// grid point r moves with velocity + omega x r.
+// grid point r moves with velocity + angular_velocity x r.
 struct Frame {
-  Real velocity[3] = {0, 0, 0};  // velocity of the grid origin [m/s]
-  Real omega[3] = {0, 0, 0};     // angular velocity [rad/s]
+  Real velocity[3] = {0, 0, 0};          // velocity of the grid origin [m/s]
+  Real angular_velocity[3] = {0, 0, 0};  // [rad/s]
   KOKKOS_INLINE_FUNCTION Real velocity_at(const Real r[3], int a) const {
     const int b = (a + 1) % 3, c = (a + 2) % 3;
-    return velocity[a] + omega[b] * r[c] - omega[c] * r[b];
+    return velocity[a] + angular_velocity[b] * r[c] - angular_velocity[c] * r[b];
   }
 };
 
@@ -49,7 +49,11 @@ struct IndexBox {
   }
 };
 
-using Policy3 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3>>;
+// Views are LayoutRight (k fastest), so every MDRange iterates Right, outer and inner: on CUDA the
+// default is Left, which would give adjacent threads cells a whole k-column apart. OpenMP's
+// default is already Right, so this choice changes no result on the host.
+using Policy3 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<3, Kokkos::Iterate::Right, Kokkos::Iterate::Right>>;
+using Policy2 = Kokkos::MDRangePolicy<ExecSpace, Kokkos::Rank<2, Kokkos::Iterate::Right, Kokkos::Iterate::Right>>;
 
 // The one helper that turns a named index box into an execution policy.
 inline Policy3 policy(const IndexBox& box, const ExecSpace& space = ExecSpace()) {

@@ -159,7 +159,7 @@ Frame BodyMotion::frame(bool trial) const {
   const bodies::RigidBodyState& s = state(trial);
   const bodies::FramePose p = body_->grid_pose(s);
   // Angular velocity in inertial axes, then in grid axes.
-  const Eigen::Vector3d omega_inertial = s.attitude * s.omega;
+  const Eigen::Vector3d omega_inertial = s.attitude * s.angular_velocity;
   const Eigen::Vector3d omega_grid = p.rotation.conjugate() * omega_inertial;
   // Velocity of the grid origin: v_cm + omega x (origin - x_cm), in grid axes.
   const Eigen::Vector3d v_origin = s.velocity + omega_inertial.cross(p.position - s.position);
@@ -167,7 +167,7 @@ Frame BodyMotion::frame(bool trial) const {
   Frame f;
   for (int a = 0; a < 3; ++a) {
     f.velocity[a] = v_grid[a];
-    f.omega[a] = omega_grid[a];
+    f.angular_velocity[a] = omega_grid[a];
   }
   return f;
 }

@@ -94,7 +94,7 @@ std::vector<double> Simulation::history_row(const StepStats& st, double dt, doub
   double viscous[3] = {0, 0, 0};
   if (body_) {
     const auto& s = body_->rigid_body().state();
-    const Eigen::Vector3d w = s.attitude * s.omega;                 // inertial
+    const Eigen::Vector3d w = s.attitude * s.angular_velocity;                 // inertial
     const Eigen::Vector3d wdot = s.attitude * s.angular_acceleration;
     const double span = body_->span();
     double rotation[3][3], position[3];

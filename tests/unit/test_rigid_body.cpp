@@ -73,12 +73,12 @@ TEST(RigidBody, TorqueFreeRotationKeepsInvariants) {
   RigidBodyState init;
   // Mostly about the intermediate axis, so the body tumbles (the unstable Euler case): a hard
   // test of the invariants. |w| dt = 0.01.
-  init.omega = Eigen::Vector3d(0.3, 1.0, 0.4).normalized();
+  init.angular_velocity = Eigen::Vector3d(0.3, 1.0, 0.4).normalized();
   init.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -1).normalized()));
   const double dt = 0.01;
   RigidBody body(s, init);
-  auto energy = [&](const RigidBodyState& st) { return 0.5 * st.omega.dot(inertia.cwiseProduct(st.omega)); };
-  auto momentum = [&](const RigidBodyState& st) { return Eigen::Vector3d(st.attitude * inertia.cwiseProduct(st.omega)); };
+  auto energy = [&](const RigidBodyState& st) { return 0.5 * st.angular_velocity.dot(inertia.cwiseProduct(st.angular_velocity)); };
+  auto momentum = [&](const RigidBodyState& st) { return Eigen::Vector3d(st.attitude * inertia.cwiseProduct(st.angular_velocity)); };
   const double e0 = energy(body.state());
   const Eigen::Vector3d l0 = momentum(body.state());
   double worst_e = 0, worst_l = 0, worst_dir = 0;
@@ -125,7 +125,7 @@ TEST(RigidBody, MaskHoldsLockedCoordinatesExactly) {
   EXPECT_EQ(st.attitude.x(), init.attitude.x());
   EXPECT_EQ(st.attitude.y(), init.attitude.y());
   EXPECT_EQ(st.attitude.z(), init.attitude.z());
-  EXPECT_EQ(st.omega.norm(), 0.0);
+  EXPECT_EQ(st.angular_velocity.norm(), 0.0);
   // The free coordinate follows the parabola of F_z / M + g.
   const double t = st.time, az = f.z() / s.mass + s.gravity.z();
   EXPECT_NEAR(st.position.z(), init.position.z() - t + 0.5 * az * t * t, 1e-12);
