@@ -4,7 +4,7 @@
 // for each velocity component c on its own faces.
 //  - Time: BDF2 with variable-step coefficients c0, c1, c2 (BDF1 on the first step), on the
 //    velocity history of the mass the face holds now: where the VOF step added water to the
-//    face's volume, that water's velocity is mixed into the history (momentum_row, "Time").
+//    face's volume, that water's velocity is mixed into the history (add_time_history).
 //  - Convection: second-order upwind (three-point one-sided difference on the non-uniform grid)
 //    by deferred correction on an implicit first-order upwind part, so the implicit operator is
 //    an M-matrix and the sweeps converge for any Courant number.
@@ -126,96 +126,91 @@ KOKKOS_INLINE_FUNCTION void inflow_velocity(const MomentumInputs& in, int c, int
   }
 }
 
-KOKKOS_INLINE_FUNCTION MomentumRow momentum_row(const MomentumInputs& in, int c, int i, int j, int k) {
-  const GridMetric& g = in.g;
-  const int idx[3] = {i, j, k};
-  const int ci = (c == 0), cj = (c == 1), ck = (c == 2);
+// The parts of a row, each adding its terms to `row` (in the order momentum_row calls them, which
+// fixes the order of the floating-point sums). r: the u_c point; idx: its indices.
+
+// Rotation of the axes: d u / dt seen in grid axes gains omega x u (u absolute), explicit.
+KOKKOS_INLINE_FUNCTION void add_rotation(const MomentumInputs& in, int c, int i, int j, int k, MomentumRow& row) {
+  const Frame& f = in.frame;
+  const int b = (c + 1) % 3, d = (c + 2) % 3;
+  if (f.angular_velocity[b] != 0 || f.angular_velocity[d] != 0) {
+    const Real ub = (in.is_2d && b == 1) ? Real(0) : velocity_at_face(in, c, b, i, j, k);
+    const Real ud = (in.is_2d && d == 1) ? Real(0) : velocity_at_face(in, c, d, i, j, k);
+    row.src -= f.angular_velocity[b] * ud - f.angular_velocity[d] * ub;
+  }
+}
+
+// Convection along axis a: implicit upwind, explicit second-order-upwind correction from u^k.
+// hm, hp: distances to the neighbours below and above along a.
+KOKKOS_INLINE_FUNCTION void add_convection(const MomentumInputs& in, int c, int a, int i, int j, int k,
+                                           const int idx[3], const Real r[3], Real hm, Real hp, MomentumRow& row) {
   const View3& u = in.uk[c];
-  const Real rho_f = mean_face_density(in.rho, c, i, j, k);
-  const Real inv_rho = 1 / rho_f;
-  MomentumRow row;
-  row.ap = in.c0 * in.inv_dt;
-  row.src = 0;  // the time term's history part follows the convection (it needs the inflow)
-  for (int s = 0; s < 6; ++s) row.anb[s] = 0;
-  Real r[3];
-  g.point(c, i, j, k, r);
-
-  // Rotation of the axes: d u / dt seen in grid axes gains omega x u (u absolute), explicit.
-  {
-    const Frame& f = in.frame;
-    const int b = (c + 1) % 3, d = (c + 2) % 3;
-    if (f.angular_velocity[b] != 0 || f.angular_velocity[d] != 0) {
-      const Real ub = (in.is_2d && b == 1) ? Real(0) : velocity_at_face(in, c, b, i, j, k);
-      const Real ud = (in.is_2d && d == 1) ? Real(0) : velocity_at_face(in, c, d, i, j, k);
-      row.src -= f.angular_velocity[b] * ud - f.angular_velocity[d] * ub;
+  const Real vel = velocity_at_face(in, c, a, i, j, k) - in.frame.velocity_at(r, a);
+  const Real up = at(u, i, j, k, a, 0);
+  // Next to a cut-cell wall (the upwind face inside the body) the convection along a is dropped,
+  // as a finite-volume balance would have it: the wall face carries no flux, and the water comes
+  // from the other axes. Taking the body's velocity as the upwind value instead acts as a drag
+  // of 1.5 u^2/h on the first fluid face along a slanted wall (about 4e4 m/s^2 for a 5 m/s jet
+  // on 1 mm cells), which tore a wedge's jet off the wall at its root (docs/validation.md). With
+  // the second upwind face in the body, the scheme falls back to first order.
+  // s: the upwind side (-1 below, +1 above along a), h: the distance to the upwind face.
+  const int s = vel > 0 ? -1 : 1;
+  if (vel != 0 && !closed_face(in, c, i, j, k, a, s)) {
+    const Real h = s < 0 ? hm : hp, speed = kmath::abs(vel);
+    row.ap += speed / h;
+    row.anb[2 * a + (s > 0)] += speed / h;
+    if (!closed_face(in, c, i, j, k, a, 2 * s)) {
+      const Real hh = neighbour_distance(in.g, c, a, idx[a] + s, s);
+      const Real fu = at(u, i, j, k, a, s);
+      const Real sou = one_sided_derivative(up, fu, at(u, i, j, k, a, 2 * s), h, hh, -s);
+      row.src -= vel * (sou - Real(-s) * (up - fu) / h);
     }
   }
+}
 
-  for (int a = 0; a < 3; ++a) {
-    if (in.is_2d && a == 1) continue;
-    const Real hm = neighbour_distance(g, c, a, idx[a], -1);
-    const Real hp = neighbour_distance(g, c, a, idx[a], +1);
-    const Real w = cv_width(g, c, a, idx[a]);
-
-    // Convection: implicit upwind, explicit second-order-upwind correction from u^k.
-    const Real vel = velocity_at_face(in, c, a, i, j, k) - in.frame.velocity_at(r, a);
-    const Real up = at(u, i, j, k, a, 0);
-    // Next to a cut-cell wall (the upwind face inside the body) the convection along a is dropped,
-    // as a finite-volume balance would have it: the wall face carries no flux, and the water comes
-    // from the other axes. Taking the body's velocity as the upwind value instead acts as a drag
-    // of 1.5 u^2/h on the first fluid face along a slanted wall (about 4e4 m/s^2 for a 5 m/s jet
-    // on 1 mm cells), which tore a wedge's jet off the wall at its root (docs/validation.md). With
-    // the second upwind face in the body, the scheme falls back to first order.
-    // s: the upwind side (-1 below, +1 above along a), h: the distance to the upwind face.
-    const int s = vel > 0 ? -1 : 1;
-    if (vel != 0 && !closed_face(in, c, i, j, k, a, s)) {
-      const Real h = s < 0 ? hm : hp, speed = kmath::abs(vel);
-      row.ap += speed / h;
-      row.anb[2 * a + (s > 0)] += speed / h;
-      if (!closed_face(in, c, i, j, k, a, 2 * s)) {
-        const Real hh = neighbour_distance(g, c, a, idx[a] + s, s);
-        const Real fu = at(u, i, j, k, a, s);
-        const Real sou = one_sided_derivative(up, fu, at(u, i, j, k, a, 2 * s), h, hh, -s);
-        row.src -= vel * (sou - Real(-s) * (up - fu) / h);
-      }
-    }
-
-    // Diffusion of u_c along a: viscosities at the two faces of the u_c control volume.
-    Real mu_m, mu_p;
-    if (a == c) {
-      // Cell centres on either side: normal stress 2 mu du_c/dx_c (the transpose part included).
-      mu_m = 2 * (in.mu(i - ci, j - cj, k - ck));
-      mu_p = 2 * (in.mu(i, j, k));
-    } else {
-      const int ai = (a == 0), aj = (a == 1), ak = (a == 2);
-      // Edges: the mean of the four cells around each.
-      mu_p = 0.25 * (in.mu(i, j, k) + in.mu(i - ci, j - cj, k - ck) + in.mu(i + ai, j + aj, k + ak) +
-                     in.mu(i - ci + ai, j - cj + aj, k - ck + ak));
-      mu_m = 0.25 * (in.mu(i, j, k) + in.mu(i - ci, j - cj, k - ck) + in.mu(i - ai, j - aj, k - ak) +
-                     in.mu(i - ci - ai, j - cj - aj, k - ck - ak));
-      // Transpose part d/dx_a (mu du_a/dx_c), explicit: du_a/dx_c on the same two edges.
-      const View3& ua = in.uk[a];
-      const Real dc = g.centre_distance(c, idx[c]);
-      const Real grad_p = (ua(i + ai, j + aj, k + ak) - ua(i - ci + ai, j - cj + aj, k - ck + ak)) / dc;
-      const Real grad_m = (ua(i, j, k) - ua(i - ci, j - cj, k - ck)) / dc;
-      row.src += inv_rho * (mu_p * grad_p - mu_m * grad_m) / w;
-    }
-    const Real dm = inv_rho * mu_m / (hm * w), dp = inv_rho * mu_p / (hp * w);
-    row.ap += dm + dp;
-    row.anb[2 * a] += dm;
-    row.anb[2 * a + 1] += dp;
+// Diffusion of u_c along axis a, with the viscosities at the two faces of the u_c control volume;
+// the part on u_c itself implicit, the transpose part d/dx_a (mu du_a/dx_c), a != c, explicit.
+// w: the control volume's width along a.
+KOKKOS_INLINE_FUNCTION void add_diffusion(const MomentumInputs& in, int c, int a, int i, int j, int k,
+                                          const int idx[3], Real inv_rho, Real hm, Real hp, Real w, MomentumRow& row) {
+  const int ci = (c == 0), cj = (c == 1), ck = (c == 2);
+  Real mu_m, mu_p;
+  if (a == c) {
+    // Cell centres on either side: normal stress 2 mu du_c/dx_c (the transpose part included).
+    mu_m = 2 * (in.mu(i - ci, j - cj, k - ck));
+    mu_p = 2 * (in.mu(i, j, k));
+  } else {
+    const int ai = (a == 0), aj = (a == 1), ak = (a == 2);
+    // Edges: the mean of the four cells around each.
+    mu_p = 0.25 * (in.mu(i, j, k) + in.mu(i - ci, j - cj, k - ck) + in.mu(i + ai, j + aj, k + ak) +
+                   in.mu(i - ci + ai, j - cj + aj, k - ck + ak));
+    mu_m = 0.25 * (in.mu(i, j, k) + in.mu(i - ci, j - cj, k - ck) + in.mu(i - ai, j - aj, k - ak) +
+                   in.mu(i - ci - ai, j - cj - aj, k - ck - ak));
+    // Transpose part, explicit: du_a/dx_c on the same two edges.
+    const View3& ua = in.uk[a];
+    const Real dc = in.g.centre_distance(c, idx[c]);
+    const Real grad_p = (ua(i + ai, j + aj, k + ak) - ua(i - ci + ai, j - cj + aj, k - ck + ak)) / dc;
+    const Real grad_m = (ua(i, j, k) - ua(i - ci, j - cj, k - ck)) / dc;
+    row.src += inv_rho * (mu_p * grad_p - mu_m * grad_m) / w;
   }
+  const Real dm = inv_rho * mu_m / (hm * w), dp = inv_rho * mu_p / (hp * w);
+  row.ap += dm + dp;
+  row.anb[2 * a] += dm;
+  row.anb[2 * a + 1] += dp;
+}
 
-  // Time: BDF2 on the velocity history of the mass the face holds now. Where the VOF step added
-  // mass (rho^{n+1} > rho^n), the share D = (rho^{n+1} - rho^n) / rho^{n+1} arrived from the
-  // denser neighbours flowing in, with their velocity u_in (inflow_velocity, from the latest
-  // iterate), so the history is remapped,
-  // u^m -> (1 - D) u^m + D u_in, as a momentum balance has it. Without the remap the advective form
-  // moves the velocity by the Courant number per step while HRIC moves the water by about a cell
-  // in three: a face the water front reached kept most of the air's velocity for several steps,
-  // the front lagged the water behind it, and a wedge's thin jet piled up at its head into a
-  // blob that curled off the wall (docs/validation.md). The diagonal is unchanged; with one fluid
-  // or a falling density, D = 0.
+// Time: BDF2 on the velocity history of the mass the face holds now. Where the VOF step added
+// mass (rho^{n+1} > rho^n), the share D = (rho^{n+1} - rho^n) / rho^{n+1} arrived from the
+// denser neighbours flowing in, with their velocity u_in (inflow_velocity, from the latest
+// iterate), so the history is remapped,
+// u^m -> (1 - D) u^m + D u_in, as a momentum balance has it. Without the remap the advective form
+// moves the velocity by the Courant number per step while HRIC moves the water by about a cell
+// in three: a face the water front reached kept most of the air's velocity for several steps,
+// the front lagged the water behind it, and a wedge's thin jet piled up at its head into a
+// blob that curled off the wall (docs/validation.md). The diagonal (c0 / dt, set by
+// momentum_row) is unchanged; with one fluid or a falling density, D = 0.
+KOKKOS_INLINE_FUNCTION void add_time_history(const MomentumInputs& in, int c, int i, int j, int k, Real rho_f,
+                                             Real inv_rho, const Real r[3], MomentumRow& row) {
   Real history = in.c1 * at(in.un[c], i, j, k, 0, 0) + in.c2 * at(in.unm1[c], i, j, k, 0, 0);
   const Real gain = in.rho_old.data() ? kmath::fmax(Real(0), rho_f - mean_face_density(in.rho_old, c, i, j, k)) * inv_rho : Real(0);
   if (gain > 0) {
@@ -224,18 +219,47 @@ KOKKOS_INLINE_FUNCTION MomentumRow momentum_row(const MomentumInputs& in, int c,
     if (w_in > 0) history = (1 - gain) * history - gain * in.c0 * wu_in / w_in;
   }
   row.src -= history * in.inv_dt;
+}
 
-  // Pressure gradient and gravity.
+// Pressure gradient and gravity (with the balanced weights rho_g,f / rho_f when given).
+KOKKOS_INLINE_FUNCTION void add_pressure_and_gravity(const MomentumInputs& in, int c, int i, int j, int k,
+                                                     const int idx[3], Real inv_rho, MomentumRow& row) {
+  const int ci = (c == 0), cj = (c == 1), ck = (c == 2);
   const Real weight = in.rho_g.x.data() ? in.rho_g[c](i, j, k) * inv_rho : Real(1);
-  row.src += -inv_rho * (in.p(i, j, k) - in.p(i - ci, j - cj, k - ck)) / g.centre_distance(c, idx[c]) +
+  row.src += -inv_rho * (in.p(i, j, k) - in.p(i - ci, j - cj, k - ck)) / in.g.centre_distance(c, idx[c]) +
              weight * in.gravity[c];
+}
 
-  // Implicit under-relaxation.
+// Implicit under-relaxation (Patankar): a_P / lambda, and (1 - lambda)/lambda a_P u^k in the source.
+KOKKOS_INLINE_FUNCTION void relax_row(const MomentumInputs& in, int c, int i, int j, int k, MomentumRow& row) {
   if (in.relax < 1) {
     const Real ap_relaxed = row.ap / in.relax;
-    row.src += (ap_relaxed - row.ap) * at(u, i, j, k, 0, 0);
+    row.src += (ap_relaxed - row.ap) * at(in.uk[c], i, j, k, 0, 0);
     row.ap = ap_relaxed;
   }
+}
+
+KOKKOS_INLINE_FUNCTION MomentumRow momentum_row(const MomentumInputs& in, int c, int i, int j, int k) {
+  const int idx[3] = {i, j, k};
+  const Real rho_f = mean_face_density(in.rho, c, i, j, k);
+  const Real inv_rho = 1 / rho_f;
+  MomentumRow row;
+  row.ap = in.c0 * in.inv_dt;
+  row.src = 0;  // the time term's history part follows the convection (it needs the inflow)
+  for (int s = 0; s < 6; ++s) row.anb[s] = 0;
+  Real r[3];
+  in.g.point(c, i, j, k, r);
+  add_rotation(in, c, i, j, k, row);
+  for (int a = 0; a < 3; ++a) {
+    if (in.is_2d && a == 1) continue;
+    const Real hm = neighbour_distance(in.g, c, a, idx[a], -1);
+    const Real hp = neighbour_distance(in.g, c, a, idx[a], +1);
+    add_convection(in, c, a, i, j, k, idx, r, hm, hp, row);
+    add_diffusion(in, c, a, i, j, k, idx, inv_rho, hm, hp, cv_width(in.g, c, a, idx[a]), row);
+  }
+  add_time_history(in, c, i, j, k, rho_f, inv_rho, r, row);
+  add_pressure_and_gravity(in, c, i, j, k, idx, inv_rho, row);
+  relax_row(in, c, i, j, k, row);
   return row;
 }
 

@@ -29,28 +29,33 @@ VofTransport::Options vof_options(const Case& c) {
 }
 }  // namespace
 
+BdfCoefficients BdfCoefficients::for_step(double dt, double dt_previous, bool first) {
+  BdfCoefficients b;
+  if (!first) {
+    const Real w = dt / dt_previous;
+    b.c0 = (1 + 2 * w) / (1 + w);
+    b.c1 = -(1 + w);
+    b.c2 = w * w / (1 + w);
+  }
+  return b;
+}
+
 FlowSolver::FlowSolver(const Grid& grid, const Case& c, FlowFields& fields)
-    : grid_(grid),
-      case_(c),
-      f_(fields),
-      bc_(grid, c),
-      vof_(grid, vof_options(c)),
-      pressure_(grid),
-      u_iter_(grid.make_face_field("flow::u_iter")),
-      u_star_(grid.make_face_field("flow::u_star")),
-      flux_(grid.make_face_field("flow::flux")),
-      u_n_(grid.make_face_field("flow::u_n")),
-      outlet_p_(grid.make_face_field("flow::outlet_p")),
-      outlet_target_(grid.make_face_field("flow::outlet_target")),
-      outlet_delta_(grid.make_face_field("flow::outlet_delta")),
-      rhs_(grid.make_cell_field("flow::rhs")),
-      p_corr_(grid.make_cell_field("flow::p_corr")),
-      surface_outflow_(grid.make_cell_field("flow::surface_outflow")),
+    : grid_(grid), case_(c), f_(fields), bc_(grid, c), vof_(grid, vof_options(c)), pressure_(grid),
       vof_fraction_(fields.fluid_fraction) {
-  if (c.solver.momentum_transport == MomentumTransport::mass) density_old_ = grid.make_cell_field("flow::density_old");
-  gravity_[0] = 0;
-  gravity_[1] = 0;
-  gravity_[2] = -c.fluids.gravity;
+  work_.u_n = grid.make_face_field("flow::u_n");
+  work_.u_iter = grid.make_face_field("flow::u_iter");
+  work_.u_star = grid.make_face_field("flow::u_star");
+  work_.flux = grid.make_face_field("flow::flux");
+  work_.rhs = grid.make_cell_field("flow::rhs");
+  work_.p_corr = grid.make_cell_field("flow::p_corr");
+  work_.surface_outflow = grid.make_cell_field("flow::surface_outflow");
+  if (c.solver.momentum_transport == MomentumTransport::mass)
+    work_.density_old = grid.make_cell_field("flow::density_old");
+  outlets_.held = grid.make_face_field("flow::outlet_p");
+  outlets_.target = grid.make_face_field("flow::outlet_target");
+  outlets_.delta = grid.make_face_field("flow::outlet_delta");
+  gravity_.gravity[2] = -c.fluids.gravity;
   if (c.solver.pressure_solver == PressureSolverKind::mg_pcg) {
     MultigridOptions options;
     options.setup_every_solve = false;  // the coarse operators are rebuilt once a step (beta changes with rho)
@@ -84,40 +89,42 @@ void FlowSolver::enforce_body(const FaceField& u, const Frame& frame) {
   for (int c = 0; c < 3; ++c) kernels::enforce_closed_faces(grid_.metric(), grid_.faces(c), c, u[c], f_.aperture[c], frame);
 }
 
-void FlowSolver::update_mixture() {
+void FlowSolver::update_mixture_properties() {
   const Fluids& fl = case_.fluids;
   kernels::mixture_properties(grid_.range(Range::with_ghosts), f_.alpha, f_.density, f_.viscosity,
                               {fl.water_density, fl.air_density, fl.water_viscosity, fl.air_viscosity});
+  update_gravity_density();
 }
 
 void FlowSolver::update_gravity_density() {
-  const Real g = std::sqrt(gravity_[0] * gravity_[0] + gravity_[1] * gravity_[1] + gravity_[2] * gravity_[2]);
+  GravityWeights& gw = gravity_;
+  const Real* gv = gw.gravity;
+  const Real g = std::sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
   if (case_.solver.gravity_density != GravityDensity::line_average || !(g > 0)) {
-    rho_g_ = FaceField();
+    gw.rho_g = FaceField();
     return;
   }
-  if (!gravity_offset_.data()) {
-    gravity_offset_ = grid_.make_cell_field("flow::gravity_offset");
-    rho_g_storage_ = grid_.make_face_field("flow::rho_g");
+  if (!gw.plane_offset.data()) {
+    gw.plane_offset = grid_.make_cell_field("flow::gravity_offset");
+    gw.storage = grid_.make_face_field("flow::rho_g");
   }
-  rho_g_ = rho_g_storage_;
-  const Real normal[3] = {-gravity_[0] / g, -gravity_[1] / g, -gravity_[2] / g};
-  kernels::settled_plane_offsets(grid_.range(Range::with_ghosts), grid_.metric(), f_.alpha, normal, gravity_offset_);
+  gw.rho_g = gw.storage;
+  const Real normal[3] = {-gv[0] / g, -gv[1] / g, -gv[2] / g};
+  kernels::settled_plane_offsets(grid_.range(Range::with_ghosts), grid_.metric(), f_.alpha, normal, gw.plane_offset);
   const Fluids& fl = case_.fluids;
   for (int c = 0; c < 3; ++c)
-    kernels::gravity_face_density(c, grid_.faces(c), grid_.metric(), gravity_offset_, normal, fl.water_density,
-                                  fl.air_density, rho_g_[c]);
+    kernels::gravity_face_density(c, grid_.faces(c), grid_.metric(), gw.plane_offset, normal, fl.water_density,
+                                  fl.air_density, gw.rho_g[c]);
 }
 
 void FlowSolver::initialise() {
   bc_.fill_alpha(f_.alpha);
-  update_mixture();
-  update_gravity_density();
-  kernels::discrete_hydrostatic_pressure(grid_.metric(), f_.pressure, f_.density, gravity_[2],
-                                         bc_.is_outlet(5) ? 1 : 0, bc_.outlet_pressure(5), rho_g_.z);
+  update_mixture_properties();
+  kernels::discrete_hydrostatic_pressure(grid_.metric(), f_.pressure, f_.density, gravity_.gravity[2],
+                                         bc_.is_outlet(5) ? 1 : 0, bc_.outlet_pressure(5), gravity_.rho_g.z);
   bc_.fill_velocity(f_.velocity);
   for (int c = 0; c < 3; ++c) Kokkos::deep_copy(f_.velocity_old[c], f_.velocity[c]);
-  bc_.outlet_pressures(outlet_p_);
+  bc_.outlet_pressures(outlets_.held);
   if (coupling_) initial_projection();
   Kokkos::fence();
 }
@@ -130,6 +137,7 @@ void FlowSolver::initial_projection() {
   // so its flow is the potential flow that one projection gives: A phi = -sum_f F_f + the body's
   // surface flux, u -= (1/rho_f) grad phi, phi = 0 on outlets. The body keeps its velocity; the
   // pressure stays hydrostatic.
+  StepWorkspace& w = work_;
   const Frame frame = coupling_->frame(false);
   const Frame absolute;
   continuity_frame_ = frame;
@@ -138,13 +146,13 @@ void FlowSolver::initial_projection() {
   const kernels::PoissonOperator op =
       make_poisson_operator(grid_, f_.density, f_.aperture, dirichlet, poisson_storage_);
   if (multigrid_) multigrid_->update(op);
-  compute_fluxes(f_.velocity, flux_, absolute);
-  kernels::pressure_rhs(grid_.metric(), grid_.range(Range::interior), flux_, 1.0, rhs_);
-  kernels::add_embedded_surface_flux(body_.count, body_.cells, body_.area_vector, body_.centroid, frame, 1.0, rhs_);
+  compute_fluxes(f_.velocity, w.flux, absolute);
+  kernels::pressure_rhs(grid_.metric(), grid_.range(Range::interior), w.flux, 1.0, w.rhs);
+  kernels::add_embedded_surface_flux(body_.count, body_.cells, body_.area_vector, body_.centroid, frame, 1.0, w.rhs);
   initial_projection_ = solve_pressure_correction(op);
   for (int c = 0; c < 3; ++c) {
     if (grid_.is_2d() && c == 1) continue;
-    kernels::correct_velocity(grid_.metric(), grid_.faces(c), c, f_.velocity[c], p_corr_, f_.density, 1.0,
+    kernels::correct_velocity(grid_.metric(), grid_.faces(c), c, f_.velocity[c], w.p_corr, f_.density, 1.0,
                               dirichlet[2 * c] ? 1 : 0, dirichlet[2 * c + 1] ? 1 : 0);
   }
   enforce_body(f_.velocity, frame);
@@ -154,27 +162,14 @@ void FlowSolver::initial_projection() {
 
 PressureSolveStats FlowSolver::solve_pressure_correction(const kernels::PoissonOperator& op) {
   const SolverControl& sc = case_.solver;
-  Kokkos::deep_copy(p_corr_, 0.0);
-  return multigrid_ ? multigrid_->solve(op, rhs_, p_corr_, sc.pressure_tolerance, sc.pressure_max_iterations)
-                    : pressure_.solve(op, rhs_, p_corr_, sc.pressure_tolerance, sc.pressure_max_iterations);
+  Kokkos::deep_copy(work_.p_corr, 0.0);
+  return multigrid_ ? multigrid_->solve(op, work_.rhs, work_.p_corr, sc.pressure_tolerance, sc.pressure_max_iterations)
+                    : pressure_.solve(op, work_.rhs, work_.p_corr, sc.pressure_tolerance, sc.pressure_max_iterations);
 }
 
 void FlowSolver::compute_fluxes(const FaceField& u, const FaceField& flux, const Frame& frame) {
   for (int c = 0; c < 3; ++c)
     kernels::face_volume_flux(grid_.metric(), grid_.faces(c), c, u[c], f_.aperture[c], frame, flux[c]);
-}
-
-void FlowSolver::momentum_predictor(const kernels::MomentumInputs& in, const FaceField& ustar) {
-  ProfilingRegion region("plunge::momentum_predictor");
-  for (int sweep = 0; sweep < case_.solver.momentum_sweeps; ++sweep) {
-    for (int c = 0; c < 3; ++c) {
-      if (grid_.is_2d() && c == 1) continue;
-      const IndexBox box = solved_faces(grid_, c);
-      kernels::momentum_sweep(in, c, box, ustar[c], 0);
-      kernels::momentum_sweep(in, c, box, ustar[c], 1);
-    }
-    bc_.extrapolate_outlets(ustar);
-  }
 }
 
 double FlowSolver::max_courant(double dt, bool water_only) const {
@@ -186,159 +181,203 @@ double FlowSolver::max_courant(double dt, bool water_only) const {
 StepStats FlowSolver::step(double dt, double dt_previous, bool first) {
   ProfilingRegion region("plunge::step");
   StepStats st;
-  const SolverControl& sc = case_.solver;
-  for (int c = 0; c < 3; ++c) Kokkos::deep_copy(u_n_[c], f_.velocity[c]);
+  for (int c = 0; c < 3; ++c) Kokkos::deep_copy(work_.u_n[c], f_.velocity[c]);
+  Frame frame = predict_body(dt);
+  advance_interface(dt, st);
+  update_mixture_properties();
+  const kernels::PoissonOperator op = assemble_pressure_operator(st);
+  simple_loop(dt, BdfCoefficients::for_step(dt, dt_previous, first), op, frame, st);
+  update_turbulence(dt);
+  finish_step(dt, frame, st);
+  return st;
+}
 
-  // 1. The body's motion over the step from the last loads, and the mesh motion with it.
-  Frame frame_end;
-  if (coupling_) {
-    coupling_->predict(dt);
-    frame_end = coupling_->frame(true);
-    double rotation[3][3], position[3];
-    coupling_->pose(true, rotation, position);
-    bc_.set_pose(rotation, position);
-    coupling_->gravity(true, gravity_);
-  }
+Frame FlowSolver::predict_body(double dt) {
+  if (!coupling_) return Frame();
+  ProfilingRegion region("plunge::predict_body");
+  coupling_->predict(dt);
+  double rotation[3][3], position[3];
+  coupling_->pose(true, rotation, position);
+  bc_.set_pose(rotation, position);
+  coupling_->gravity(true, gravity_.gravity);
+  return coupling_->frame(true);
+}
 
-  // 2. VOF with the previous velocity, relative to the mesh. The mesh velocity is the one u^n was
-  // made divergence-free with (the last pressure correction's), not the step's mean: in a cut cell
-  // the relative flux then closes exactly, and no water is made or lost at the body's surface
-  // (with the mean, a body decelerating at 1000 m/s^2 gained 3e-6 of the water volume in 600
-  // steps). The cost is an interface shift of (v_mid - v_used) dt, about 2 um over a whole drop.
-  compute_fluxes(f_.velocity, flux_, continuity_frame_);
-  if (density_old_.data()) Kokkos::deep_copy(density_old_, f_.density);
+void FlowSolver::advance_interface(double dt, StepStats& st) {
+  ProfilingRegion region("plunge::advance_interface");
+  StepWorkspace& w = work_;
+  // The mesh velocity is the one u^n was made divergence-free with (the last pressure
+  // correction's), not the step's mean: in a cut cell the relative flux then closes exactly, and
+  // no water is made or lost at the body's surface (with the mean, a body decelerating at
+  // 1000 m/s^2 gained 3e-6 of the water volume in 600 steps). The cost is an interface shift of
+  // (v_mid - v_used) dt, about 2 um over a whole drop.
+  compute_fluxes(f_.velocity, w.flux, continuity_frame_);
+  if (w.density_old.data()) Kokkos::deep_copy(w.density_old, f_.density);
   if (case_.solver.vof == VofMode::undisturbed) {
     kernels::undisturbed_water_fraction(grid_.range(Range::interior), grid_.metric(), bc_.level_plane(),
                                         f_.fluid_fraction, f_.alpha);
   } else {
-    const VofStats vs = vof_.advance(f_.alpha, flux_, vof_fraction_, dt,
-                                     [this](const CellField& a) { bc_.fill_alpha(a, flux_); });
+    const VofStats vs = vof_.advance(f_.alpha, w.flux, vof_fraction_, dt,
+                                     [this](const CellField& a) { bc_.fill_alpha(a, work_.flux); });
     st.vof_substeps = vs.substeps;
     st.interface_courant = vs.max_interface_courant;
     st.relative_mass_error = vs.relative_mass_error;
   }
+  bc_.fill_alpha(f_.alpha, w.flux);
+}
 
-  // 3. Mixture properties, eq (10), and the weights of the gravity term.
-  bc_.fill_alpha(f_.alpha, flux_);
-  update_mixture();
-  update_gravity_density();
-
-  // Variable-step BDF2 (BDF1 on the first step).
-  Real c0 = 1, c1 = -1, c2 = 0;
-  if (!first) {
-    const Real w = dt / dt_previous;
-    c0 = (1 + 2 * w) / (1 + w);
-    c1 = -(1 + w);
-    c2 = w * w / (1 + w);
-  }
-  const std::array<bool, 6> dirichlet = bc_.dirichlet_sides();
+kernels::PoissonOperator FlowSolver::assemble_pressure_operator(StepStats& st) {
   const kernels::PoissonOperator op =
-      make_poisson_operator(grid_, f_.density, f_.aperture, dirichlet, poisson_storage_);
+      make_poisson_operator(grid_, f_.density, f_.aperture, bc_.dirichlet_sides(), poisson_storage_);
   if (multigrid_) {
     multigrid_->update(op);
     st.pressure_seconds += multigrid_->last_setup_seconds();
   }
-  const Frame absolute;  // zero: absolute-velocity fluxes for continuity
-  // The far field moved with the grid: the first correction brings the outlet faces to the still
-  // water's hydrostatic pressure at the new pose.
-  bool outlet_moved = false;
-  if (coupling_ && bc_.has_outlet()) {
-    bc_.outlet_pressures(outlet_target_);
-    for (int c = 0; c < 3; ++c) {
-      Kokkos::deep_copy(outlet_delta_[c], outlet_target_[c]);
-      kernels::add_scaled(grid_.faces(c), outlet_delta_[c], -1.0, outlet_p_[c]);
-    }
-    outlet_moved = true;
+  return op;
+}
+
+bool FlowSolver::prepare_outlets() {
+  if (!coupling_ || !bc_.has_outlet()) return false;
+  bc_.outlet_pressures(outlets_.target);
+  for (int c = 0; c < 3; ++c) {
+    Kokkos::deep_copy(outlets_.delta[c], outlets_.target[c]);
+    kernels::add_scaled(grid_.faces(c), outlets_.delta[c], -1.0, outlets_.held[c]);
   }
+  return true;
+}
 
-  // 4. SIMPLE outer loop (with the 6-DOF update inside it when a body moves the mesh).
+void FlowSolver::simple_loop(double dt, const BdfCoefficients& bdf, const kernels::PoissonOperator& op, Frame& frame,
+                             StepStats& st) {
+  ProfilingRegion region("plunge::simple_loop");
+  const SolverControl& sc = case_.solver;
+  StepWorkspace& w = work_;
+  bool outlet_moved = prepare_outlets();
   for (int k = 1; k <= sc.max_outer; ++k) {
-    for (int c = 0; c < 3; ++c) {
-      Kokkos::deep_copy(u_iter_[c], f_.velocity[c]);
-      Kokkos::deep_copy(u_star_[c], f_.velocity[c]);
-    }
-    kernels::MomentumInputs in;
-    in.g = grid_.metric();
-    in.uk = u_iter_;
-    in.un = u_n_;
-    in.unm1 = f_.velocity_old;
-    in.rho = f_.density;
-    in.mu = f_.viscosity;
-    in.p = f_.pressure;
-    in.rho_old = density_old_;
-    for (int a = 0; a < 3; ++a) in.gravity[a] = gravity_[a];
-    in.rho_g = rho_g_;
-    in.aperture = f_.aperture;
-    in.frame = frame_end;
-    in.c0 = c0;
-    in.c1 = c1;
-    in.c2 = c2;
-    in.inv_dt = 1 / dt;
-    in.relax = sc.velocity_relaxation;
-    in.is_2d = grid_.is_2d() ? 1 : 0;
-    momentum_predictor(in, u_star_);
-    enforce_body(u_star_, frame_end);
-
-    // Pressure correction: the absolute-velocity outflow, plus that of the body's surface.
-    compute_fluxes(u_star_, flux_, absolute);
-    kernels::pressure_rhs(grid_.metric(), grid_.range(Range::interior), flux_, c0 / dt, rhs_);
-    kernels::add_embedded_surface_flux(body_.count, body_.cells, body_.area_vector, body_.centroid, frame_end,
-                                       c0 / dt, rhs_);
-    continuity_frame_ = frame_end;
-    if (outlet_moved) kernels::add_dirichlet_values(op, outlet_delta_, rhs_);
-    const PressureSolveStats ps = solve_pressure_correction(op);
+    predict_momentum(dt, bdf, frame);
+    const PressureSolveStats ps = correct_pressure(dt, bdf, op, frame, outlet_moved);
     st.pressure_iterations += ps.iterations;
     st.pressure_seconds += ps.seconds;
     st.pressure_residual = ps.relative_residual;
     st.pressure_converged = st.pressure_converged && ps.converged;
 
-    // Velocity and pressure update.
-    for (int c = 0; c < 3; ++c) {
-      if (grid_.is_2d() && c == 1) continue;
-      kernels::correct_velocity(grid_.metric(), grid_.faces(c), c, u_star_[c], p_corr_, f_.density, dt / c0,
-                                dirichlet[2 * c] ? 1 : 0, dirichlet[2 * c + 1] ? 1 : 0,
-                                outlet_moved ? outlet_delta_[c] : View3());
-    }
-    if (outlet_moved) {
-      for (int c = 0; c < 3; ++c) Kokkos::deep_copy(outlet_p_[c], outlet_target_[c]);
-      outlet_moved = false;
-    }
-    enforce_body(u_star_, frame_end);
-    bc_.fill_velocity(u_star_);
-    kernels::add_scaled(grid_.range(Range::interior), f_.pressure, sc.pressure_relaxation, p_corr_);
-
+    // The outer residual: the largest velocity change of the iteration, relative to the largest
+    // velocity (at least velocity_scale).
     Real change = 0, scale = sc.velocity_scale;
     for (int c = 0; c < 3; ++c) {
-      change = std::max(change, kernels::max_abs_difference(grid_.faces(c), u_star_[c], u_iter_[c]));
-      scale = std::max(scale, kernels::max_abs(grid_.faces(c), u_star_[c]));
+      change = std::max(change, kernels::max_abs_difference(grid_.faces(c), w.u_star[c], w.u_iter[c]));
+      scale = std::max(scale, kernels::max_abs(grid_.faces(c), w.u_star[c]));
     }
-    for (int c = 0; c < 3; ++c) Kokkos::deep_copy(f_.velocity[c], u_star_[c]);
+    for (int c = 0; c < 3; ++c) Kokkos::deep_copy(f_.velocity[c], w.u_star[c]);
     st.outer_iterations = k;
     st.outer_residual = change / scale;
 
-    // Loads and the body's end-of-step motion, for the next outer iteration.
-    bool body_converged = true;
-    if (coupling_) {
-      st.loads = loads(frame_end, &st.viscous_loads);
-      st.body_residual = coupling_->correct(st.loads, dt);
-      frame_end = coupling_->frame(true);
-      coupling_->gravity(true, gravity_);
-      body_converged = st.body_residual < sc.outer_tolerance;
-    }
+    const bool body_converged = update_body(dt, frame, st);
     if (st.outer_residual < sc.outer_tolerance && body_converged) break;
   }
   bc_.fill_mirror(f_.pressure);
   if (coupling_) coupling_->commit();
+}
 
-  for (int c = 0; c < 3; ++c) Kokkos::deep_copy(f_.velocity_old[c], u_n_[c]);
-  compute_fluxes(f_.velocity, flux_, absolute);
-  Kokkos::deep_copy(surface_outflow_, 0.0);
-  kernels::add_embedded_surface_flux(body_.count, body_.cells, body_.area_vector, body_.centroid, frame_end, -1.0,
-                                     surface_outflow_);
+kernels::MomentumInputs FlowSolver::momentum_inputs(double dt, const BdfCoefficients& bdf, const Frame& frame) const {
+  const StepWorkspace& w = work_;
+  kernels::MomentumInputs in;
+  in.g = grid_.metric();
+  in.uk = w.u_iter;
+  in.un = w.u_n;
+  in.unm1 = f_.velocity_old;
+  in.rho = f_.density;
+  in.mu = f_.viscosity;
+  in.p = f_.pressure;
+  in.rho_old = w.density_old;
+  for (int a = 0; a < 3; ++a) in.gravity[a] = gravity_.gravity[a];
+  in.rho_g = gravity_.rho_g;
+  in.aperture = f_.aperture;
+  in.frame = frame;
+  in.c0 = bdf.c0;
+  in.c1 = bdf.c1;
+  in.c2 = bdf.c2;
+  in.inv_dt = 1 / dt;
+  in.relax = case_.solver.velocity_relaxation;
+  in.is_2d = grid_.is_2d() ? 1 : 0;
+  return in;
+}
+
+void FlowSolver::predict_momentum(double dt, const BdfCoefficients& bdf, const Frame& frame) {
+  ProfilingRegion region("plunge::momentum_predictor");
+  StepWorkspace& w = work_;
+  for (int c = 0; c < 3; ++c) {
+    Kokkos::deep_copy(w.u_iter[c], f_.velocity[c]);
+    Kokkos::deep_copy(w.u_star[c], f_.velocity[c]);
+  }
+  const kernels::MomentumInputs in = momentum_inputs(dt, bdf, frame);
+  for (int sweep = 0; sweep < case_.solver.momentum_sweeps; ++sweep) {
+    for (int c = 0; c < 3; ++c) {
+      if (grid_.is_2d() && c == 1) continue;
+      const IndexBox box = solved_faces(grid_, c);
+      kernels::momentum_sweep(in, c, box, w.u_star[c], 0);
+      kernels::momentum_sweep(in, c, box, w.u_star[c], 1);
+    }
+    bc_.extrapolate_outlets(w.u_star);
+  }
+  enforce_body(w.u_star, frame);
+}
+
+PressureSolveStats FlowSolver::correct_pressure(double dt, const BdfCoefficients& bdf,
+                                                const kernels::PoissonOperator& op, const Frame& frame,
+                                                bool& outlet_moved) {
+  ProfilingRegion region("plunge::pressure_correction");
+  StepWorkspace& w = work_;
+  const Frame absolute;  // zero: absolute-velocity fluxes for continuity
+  // The absolute-velocity outflow, plus that of the body's surface.
+  compute_fluxes(w.u_star, w.flux, absolute);
+  kernels::pressure_rhs(grid_.metric(), grid_.range(Range::interior), w.flux, bdf.c0 / dt, w.rhs);
+  kernels::add_embedded_surface_flux(body_.count, body_.cells, body_.area_vector, body_.centroid, frame,
+                                     bdf.c0 / dt, w.rhs);
+  continuity_frame_ = frame;
+  if (outlet_moved) kernels::add_dirichlet_values(op, outlets_.delta, w.rhs);
+  const PressureSolveStats ps = solve_pressure_correction(op);
+
+  // Velocity and pressure update.
+  for (int c = 0; c < 3; ++c) {
+    if (grid_.is_2d() && c == 1) continue;
+    kernels::correct_velocity(grid_.metric(), grid_.faces(c), c, w.u_star[c], w.p_corr, f_.density, dt / bdf.c0,
+                              op.dirichlet[2 * c], op.dirichlet[2 * c + 1], outlet_moved ? outlets_.delta[c] : View3());
+  }
+  if (outlet_moved) {
+    for (int c = 0; c < 3; ++c) Kokkos::deep_copy(outlets_.held[c], outlets_.target[c]);
+    outlet_moved = false;
+  }
+  enforce_body(w.u_star, frame);
+  bc_.fill_velocity(w.u_star);
+  kernels::add_scaled(grid_.range(Range::interior), f_.pressure, case_.solver.pressure_relaxation, w.p_corr);
+  return ps;
+}
+
+bool FlowSolver::update_body(double dt, Frame& frame, StepStats& st) {
+  if (!coupling_) return true;
+  st.loads = loads(frame, &st.viscous_loads);
+  st.body_residual = coupling_->correct(st.loads, dt);
+  frame = coupling_->frame(true);
+  coupling_->gravity(true, gravity_.gravity);
+  return st.body_residual < case_.solver.outer_tolerance;
+}
+
+void FlowSolver::update_turbulence(double) {
+  // Laminar: mu_t = 0. The k-omega model (issue 18) transports k and omega here, with the
+  // step's final velocity, and updates the viscosity that the next step's momentum sees.
+}
+
+void FlowSolver::finish_step(double dt, const Frame& frame, StepStats& st) {
+  StepWorkspace& w = work_;
+  const Frame absolute;
+  for (int c = 0; c < 3; ++c) Kokkos::deep_copy(f_.velocity_old[c], w.u_n[c]);
+  compute_fluxes(f_.velocity, w.flux, absolute);
+  Kokkos::deep_copy(w.surface_outflow, 0.0);
+  kernels::add_embedded_surface_flux(body_.count, body_.cells, body_.area_vector, body_.centroid, frame, -1.0,
+                                     w.surface_outflow);
   st.continuity_residual =
-      kernels::max_divergence(grid_.metric(), grid_.range(Range::interior), flux_, surface_outflow_) * dt;
+      kernels::max_divergence(grid_.metric(), grid_.range(Range::interior), w.flux, w.surface_outflow) * dt;
   st.flow_courant = max_courant(dt);
-  return st;
 }
 
 }  // namespace plunge::solver

@@ -1,15 +1,19 @@
-// The two-phase flow time step (DESIGN.md section 4.2). One step, in this order:
-//   1. VOF: alpha^{n+1} from alpha^n by HRIC sub-steps with the previous velocity u^n
-//      (solver/vof_transport.hpp);
-//   2. mixture density and viscosity from alpha^{n+1}, eq (10);
-//   3. SIMPLE outer loop, k = 1 .. max_outer, until the outer residual is below its tolerance:
-//      a. momentum predictor u* (kernels/momentum.hpp) with p^k, BDF2 in time;
-//      b. pressure correction: A p' = -(c0/dt) sum_f F*_f with A = -V div((1/rho) grad) (Jacobi-PCG);
-//      c. velocity update u^{k+1} = u* - (dt/c0)(1/rho_f) grad p' (divergence-free) and
+// The two-phase flow time step (docs/architecture.md, "One time step"). One step, in this order,
+// each phase a member of FlowSolver:
+//   1. predict_body: the body's motion over the step from the last loads, the mesh's with it;
+//   2. advance_interface: alpha^{n+1} from alpha^n by VOF sub-steps (HRIC or PLIC) with the
+//      previous velocity u^n, relative to the mesh (solver/vof_transport.hpp);
+//   3. update_mixture_properties: density and viscosity from alpha^{n+1}, eq (10), and the
+//      balanced gravity weights;
+//   4. simple_loop, k = 1 .. max_outer, until the outer residuals are below their tolerance:
+//      a. predict_momentum: u* (kernels/momentum.hpp) with p^k, BDF2 in time;
+//      b. correct_pressure: A p' = -(c0/dt) sum_f F*_f with A = -V div((1/rho) grad) (MG- or
+//         Jacobi-PCG), u^{k+1} = u* - (dt/c0)(1/rho_f) grad p' (divergence-free) and
 //         p^{k+1} = p^k + relaxation p';
-//      (the bodies issue adds forces and the 6-DOF update inside this loop);
-//   4. k and omega (the turbulence issue);
-//   5. histories and output (solver/simulation.cpp).
+//      c. update_body: loads on the body and its 6-DOF update, the mesh motion with it;
+//   5. update_turbulence: k and omega (laminar until the turbulence model exists);
+//   6. finish_step: u^{n-1}, continuity residual and Courant number; histories and output
+//      follow in solver/simulation.cpp.
 // With max_outer = 1 a step is a projection method (incremental pressure correction).
 #pragma once
 
@@ -66,6 +70,42 @@ struct StepStats {
   double body_residual = 0;        // relative change of the body's acceleration, last outer iteration
 };
 
+// Variable-step BDF2 coefficients of the time derivative (c0 u^{n+1} + c1 u^n + c2 u^{n-1}) / dt;
+// BDF1 (1, -1, 0) on the first step, which has no u^{n-1}.
+struct BdfCoefficients {
+  Real c0 = 1, c1 = -1, c2 = 0;
+  static BdfCoefficients for_step(double dt, double dt_previous, bool first);
+};
+
+// The far field moves with the grid: on the pressure outlets the still water's hydrostatic
+// pressure changes with the pose, and the first pressure correction of a step brings the outlet
+// faces to it (p' = target - held there).
+struct OutletPressures {
+  FaceField held;    // the pressure the last solve held on the outlet faces
+  FaceField target;  // the still water's for the new pose
+  FaceField delta;   // target - held: the Dirichlet values of the next correction
+};
+
+// The balanced weights of the gravity term (kernels/gravity_density.hpp) for the current alpha
+// and gravity direction; `rho_g` is empty when the weights are the plain face density rho_f.
+struct GravityWeights {
+  Real gravity[3] = {0, 0, 0};  // in grid axes [m/s^2]
+  CellField plane_offset;       // settled-water plane offsets (line-average weights)
+  FaceField storage, rho_g;
+};
+
+// Fields that live only inside a step.
+struct StepWorkspace {
+  FaceField u_n;       // u^n, for the BDF history and the next step's u^{n-1}
+  FaceField u_iter;    // the outer iterate u^k
+  FaceField u_star;    // the momentum predictor's u*, corrected into u^{k+1}
+  FaceField flux;      // face volume fluxes
+  CellField rhs;       // the pressure equation's right-hand side
+  CellField p_corr;    // p'
+  CellField surface_outflow;  // the body surface's share of the continuity balance
+  CellField density_old;      // rho^n (momentum_transport = "mass"); empty otherwise
+};
+
 class FlowSolver {
  public:
   FlowSolver(const Grid& grid, const Case& c, FlowFields& fields);
@@ -74,7 +114,8 @@ class FlowSolver {
   void set_body(const EmbeddedBody& body, const CellField& vof_fraction, BodyCoupling* coupling);
   // Discrete hydrostatic pressure for the initial alpha, boundary ghosts, mixture properties.
   void initialise();
-  // Advances the fields from t to t + dt; `first` selects BDF1 (no u^{n-1} yet).
+  // Advances the fields from t to t + dt; `first` selects BDF1 (no u^{n-1} yet). The phases, in
+  // this order, are the members below.
   StepStats step(double dt, double dt_previous, bool first);
   double max_courant(double dt, bool water_only = false) const;  // water_only: cells with alpha >= 0.5
   // Pressure plus viscous loads on the body, with the body moving as `frame` says; the viscous
@@ -84,12 +125,43 @@ class FlowSolver {
   // The solve that set up the flow around a moving body at t = 0 (iterations 0 without a body).
   const PressureSolveStats& initial_projection_stats() const { return initial_projection_; }
 
+  // The phases of step(), public so that each can be read (and tested) on its own.
+  // 1. The body's motion over the step from the last loads, and the mesh's with it: the
+  //    end-of-step frame, pose and gravity direction.
+  Frame predict_body(double dt);
+  // 2. alpha^{n+1} by VOF sub-steps with u^n, relative to the mesh.
+  void advance_interface(double dt, StepStats& st);
+  // 3. Mixture density and viscosity, eq (10), and the gravity weights.
+  void update_mixture_properties();
+  // The pressure operator for this step's density, and the multigrid hierarchy's update.
+  kernels::PoissonOperator assemble_pressure_operator(StepStats& st);
+  // 4. The SIMPLE outer loop: each iteration a momentum predictor, a pressure correction and the
+  //    body's update, until the outer residuals fall below outer_tolerance. `frame` is the
+  //    end-of-step mesh motion, updated with the body's.
+  void simple_loop(double dt, const BdfCoefficients& bdf, const kernels::PoissonOperator& op, Frame& frame,
+                   StepStats& st);
+  // 4a. u* from the momentum equation with p^k (kernels/momentum.hpp), into the workspace's u_star.
+  void predict_momentum(double dt, const BdfCoefficients& bdf, const Frame& frame);
+  // 4b. p' from A p' = -(c0/dt) sum_f F*_f, then u^{k+1} = u* - (dt/c0)(1/rho_f) grad p' and
+  //     p^{k+1} = p^k + relaxation p'. Returns the solve's statistics.
+  PressureSolveStats correct_pressure(double dt, const BdfCoefficients& bdf, const kernels::PoissonOperator& op,
+                                      const Frame& frame, bool& outlet_moved);
+  // 4c. Loads on the body and its end-of-step motion for the next outer iteration; returns
+  //     whether the body's acceleration has converged (true without a body).
+  bool update_body(double dt, Frame& frame, StepStats& st);
+  // 5. Turbulence after the outer loop (k and omega; the run is laminar until the model exists).
+  void update_turbulence(double dt);
+  // 6. Bookkeeping: u^{n-1}, the continuity residual and the Courant number of the new field.
+  void finish_step(double dt, const Frame& frame, StepStats& st);
+
  private:
-  void update_mixture();
+  // The momentum predictor's inputs for the current iterate, built in this one place.
+  kernels::MomentumInputs momentum_inputs(double dt, const BdfCoefficients& bdf, const Frame& frame) const;
   void update_gravity_density();  // rho_g,f for the current alpha and gravity direction
-  void momentum_predictor(const kernels::MomentumInputs& in, const FaceField& ustar);
   void compute_fluxes(const FaceField& u, const FaceField& flux, const Frame& frame);
-  // p' from A p' = rhs_ with the case's solver (multigrid- or Jacobi-preconditioned CG), from zero.
+  // Whether the outlets' still-water pressure moved with the pose (then outlets_.delta holds it).
+  bool prepare_outlets();
+  // p' from A p' = rhs with the case's solver (multigrid- or Jacobi-preconditioned CG), from zero.
   PressureSolveStats solve_pressure_correction(const kernels::PoissonOperator& op);
   void enforce_body(const FaceField& u, const Frame& frame);
   void initial_projection();
@@ -101,19 +173,12 @@ class FlowSolver {
   VofTransport vof_;
   PressureSolver pressure_;
   std::unique_ptr<MultigridPcg> multigrid_;  // when [solver] pressure_solver = "mg_pcg"
-  FaceField u_iter_, u_star_, flux_;
   PoissonOperatorStorage poisson_storage_;
-  FaceField u_n_;  // copy of u^n during a step
-  // Outlet faces: the pressure the last solve held there, the still water's for the new pose, and
-  // the difference that the next pressure correction imposes (p' on those faces).
-  FaceField outlet_p_, outlet_target_, outlet_delta_;
-  CellField rhs_, p_corr_, surface_outflow_;
-  CellField density_old_;  // rho^n over a step (mass-weighted momentum transport); empty otherwise
-  Real gravity_[3];
-  CellField gravity_offset_;            // settled-water plane offsets (line-average gravity weights)
-  FaceField rho_g_storage_, rho_g_;     // rho_g_ is empty when the weights are rho_f
+  StepWorkspace work_;
+  OutletPressures outlets_;
+  GravityWeights gravity_;
   EmbeddedBody body_;
-  CellField vof_fraction_;
+  CellField vof_fraction_;  // the cells' fluid fraction as the VOF step sees it
   BodyCoupling* coupling_ = nullptr;
   PressureSolveStats initial_projection_;
   Frame continuity_frame_;  // the mesh motion of the last pressure correction's body-surface flux
