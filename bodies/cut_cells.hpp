@@ -1,5 +1,5 @@
 // Cut-cell (embedded boundary) geometry of a body on the Cartesian grid, computed once at start
-// (DESIGN.md section 4.4: the body does not move in grid coordinates).
+// (docs/architecture.md section 3: the body does not move in grid coordinates).
 //
 // What it gives, in grid coordinates and on the padded grid (ghosts included):
 //   fluid_fraction  each cell's fluid volume fraction (1: no body in the cell, 0: solid);

@@ -1,4 +1,4 @@
-// Body geometry as signed distance functions (DESIGN.md section 4.4): phi < 0 inside the body,
+// Body geometry as signed distance functions (docs/architecture.md section 3): phi < 0 inside the body,
 // phi > 0 in the fluid, |phi| the distance to the surface (exact for every primitive here; a
 // union or an intersection gives a lower bound of the distance, which is all the cut-cell code
 // needs: a cell whose corners all have |phi| larger than its diagonal holds no surface).
@@ -8,7 +8,7 @@
 // CUDA. A shape is a union of up to BodyShape::max_primitives primitives, each with its own rigid
 // placement in the body frame, and the whole shape has one placement in the grid frame.
 //
-// Frames (DESIGN.md section 4): x forward, y spanwise, z up. The wedges are prisms extruded along
+// Frames (docs/architecture.md section 3): x forward, y spanwise, z up. The wedges are prisms extruded along
 // y with their cross-section in the (x, z) plane and the keel at the body origin. The pitch angle
 // theta is positive nose-up; nose-up is a NEGATIVE rotation about +y in this right-handed frame
 // (a rotation by +phi about y turns +x towards -z), so the rotation angle about y is -theta.
@@ -125,7 +125,7 @@ KOKKOS_INLINE_FUNCTION Real primitive_sdf(const Primitive& p, const Real body_po
 }
 
 // A union of primitives, placed in the grid frame. The body does not move in grid coordinates
-// (the whole grid moves with it, DESIGN.md section 4.4), so `placement` is fixed for a run.
+// (the whole grid moves with it, docs/architecture.md section 3), so `placement` is fixed for a run.
 struct BodyShape {
   static constexpr int max_primitives = 8;
   int primitive_count = 0;

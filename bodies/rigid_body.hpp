@@ -1,4 +1,4 @@
-// Rigid-body motion of the body (DESIGN.md section 4.5), on the host, serial, with Eigen.
+// Rigid-body motion of the body (docs/architecture.md section 5), on the host, serial, with Eigen.
 //
 //   translation of the centre of mass, inertial frame:   M dv/dt = F + M g                  eq (11)
 //   rotation, body frame (principal axes, L diagonal):    L dw/dt + w x L w = M_b            eq (12)
@@ -26,7 +26,7 @@
 // Here dv/dt is the step's mean acceleration (v1 - v0) / dt, per translational axis (inertial),
 // and likewise (w1 - w0) / dt with added moments of inertia per body axis.
 //
-// Conventions: x forward, y spanwise, z up, gravity along -z (DESIGN.md section 4). The pitch
+// Conventions: x forward, y spanwise, z up, gravity along -z (docs/architecture.md section 3). The pitch
 // angle theta is positive nose-up, which is a NEGATIVE rotation about +y in this right-handed
 // frame: theta = -(rotation angle about y), pitch rate dtheta/dt = -w_y. For a general attitude,
 // theta = asin(z component of the body x axis), the nose's elevation.
@@ -135,7 +135,7 @@ class RigidBody {
   // Position of the body origin (the geometry's origin) for a state.
   Eigen::Vector3d origin_position(const RigidBodyState& s) const;
   // Pose of the grid that moves with the body, given that the grid frame is the inertial frame at
-  // t = 0 (DESIGN.md section 4.4): rotation q(t) q(0)^-1 and the image of the grid origin.
+  // t = 0 (docs/architecture.md section 3): rotation q(t) q(0)^-1 and the image of the grid origin.
   FramePose grid_pose(const RigidBodyState& s) const;
 
  private:

@@ -1,4 +1,4 @@
-// Fluid loads on a body embedded in the grid (DESIGN.md section 4.5): the pressure force
+// Fluid loads on a body embedded in the grid (docs/architecture.md section 5): the pressure force
 //   F = - sum over the cut cells of p S,     S = integral of n dA (n out of the body),
 // and its moment about a point c, M = sum (x_S - c) x (-p S), in grid axes. The pressure is the
 // cut cell's own (cell-centred, first order on the surface).

@@ -1,4 +1,4 @@
-// Ghost-layer fills for the domain sides, as kernels (DESIGN.md section 4.4).
+// Ghost-layer fills for the domain sides, as kernels (docs/architecture.md section 3).
 //
 // Sides are numbered s = 2 d + high for axis d (x_lo, x_hi, y_lo, y_hi, z_lo, z_hi). A slab of
 // ghosts is filled over the full padded extent of the other two axes, so filling x, then y,

@@ -1,4 +1,4 @@
-// Pressure-correction operator of SIMPLE on the MAC grid (DESIGN.md section 4.2):
+// Pressure-correction operator of SIMPLE on the MAC grid (docs/architecture.md section 4):
 //
 //   div((1/rho) grad p') = div(u*) / dt
 //

@@ -1,4 +1,4 @@
-// The pieces of the pressure-velocity coupling around the Poisson solve (DESIGN.md section 4.2):
+// The pieces of the pressure-velocity coupling around the Poisson solve (docs/architecture.md section 4):
 //  - face volume fluxes F_f = aperture_f A_f (u_f - u_grid) . n_f [m^3/s], for VOF and continuity;
 //  - the right-hand side of the pressure correction, b_P = -(c0/dt) sum_f F_f (outward), which is
 //    -V_P (c0/dt) div(u*) in the flux form A p' = b of kernels/poisson.hpp;

@@ -19,7 +19,7 @@ using IntView3 = Kokkos::View<int***, Kokkos::LayoutRight, MemSpace>;
 using IndexList3 = Kokkos::View<int* [3], Kokkos::LayoutRight, MemSpace>;
 using VectorList = Kokkos::View<Real* [3], Kokkos::LayoutRight, MemSpace>;
 
-// Rigid motion of the grid (the global moving mesh, DESIGN.md section 4.4), in grid axes: the
+// Rigid motion of the grid (the global moving mesh, docs/architecture.md section 3), in grid axes: the
 // grid point r moves with velocity + angular_velocity x r.
 struct Frame {
   Real velocity[3] = {0, 0, 0};          // velocity of the grid origin [m/s]

@@ -1,6 +1,6 @@
 // The body of a case in the grid: its cut-cell geometry (computed once: the body does not move in
 // grid coordinates) and its motion (bodies::RigidBody), which moves the whole grid rigidly with it
-// (the paper's global dynamic mesh, DESIGN.md section 4.4). The grid frame is the inertial frame
+// (the paper's global dynamic mesh, docs/architecture.md section 3). The grid frame is the inertial frame
 // at t = 0, so grid_pose is the identity then.
 #pragma once
 

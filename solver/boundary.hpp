@@ -1,4 +1,4 @@
-// Boundary conditions per domain side (DESIGN.md section 4.4), applied by ghost-fill kernels.
+// Boundary conditions per domain side (docs/architecture.md section 3), applied by ghost-fill kernels.
 //
 //  kind              normal velocity        tangential velocity   alpha ghosts          pressure p'
 //  wall_no_slip      0                      0 on the wall          mirror                Neumann

@@ -1,4 +1,4 @@
-// The flow fields of a run on the MAC grid (DESIGN.md section 4.1): velocity components on the
+// The flow fields of a run on the MAC grid (docs/architecture.md section 2): velocity components on the
 // faces normal to them; volume fraction, pressure, mixture properties and turbulence at centres.
 #pragma once
 
