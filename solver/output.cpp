@@ -2,6 +2,7 @@
 
 #include "solver/hdf5_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -222,26 +223,63 @@ CheckpointMeta read_checkpoint(const std::string& path, const Grid& grid, FlowFi
   return meta;
 }
 
-History::History(const std::string& run_dir, std::vector<Column> columns)
-    : run_dir_(run_dir), columns_(std::move(columns)) {
+HistoryRow& HistoryRow::add(const std::string& name, const std::string& unit, double value) {
+  columns_.push_back({name, unit});
+  values_.push_back(value);
+  return *this;
+}
+
+History::History(const std::string& run_dir) : run_dir_(run_dir) {
   fs::create_directories(run_dir_);
   const std::string path = (fs::path(run_dir_) / "history.csv").string();
   csv_.open(path, std::ios::trunc);
   if (!csv_) throw std::runtime_error("cannot write " + path);
-  for (size_t c = 0; c < columns_.size(); ++c)
-    csv_ << (c ? "," : "") << columns_[c].name << "[" << columns_[c].unit << "]";
-  csv_ << "\n";
-  csv_.flush();
 }
 
-void History::append(const std::vector<double>& row) {
-  if (row.size() != columns_.size())
-    throw std::logic_error("history row has " + std::to_string(row.size()) + " values for " +
-                           std::to_string(columns_.size()) + " columns");
-  rows_.insert(rows_.end(), row.begin(), row.end());
+void History::check_columns(const HistoryRow& row) const {
+  const std::vector<Column>& got = row.columns();
+  const auto quoted = [](const Column& c) { return "'" + c.name + "' [" + c.unit + "]"; };
+  for (size_t c = 0; c < std::max(got.size(), columns_.size()); ++c) {
+    if (c < got.size() && c < columns_.size() && got[c].name == columns_[c].name && got[c].unit == columns_[c].unit)
+      continue;
+    std::string what = "history row " + std::to_string(rows() + 1) + ", column " + std::to_string(c + 1) + ": ";
+    if (c >= got.size())
+      what += "missing; the header has " + quoted(columns_[c]) + " there";
+    else if (c >= columns_.size())
+      what += quoted(got[c]) + " is not in the header (" + std::to_string(columns_.size()) + " columns)";
+    else
+      what += quoted(got[c]) + " where the header has " + quoted(columns_[c]);
+    throw std::logic_error(what);
+  }
+}
+
+void History::append(const HistoryRow& row) {
+  if (row.size() == 0) throw std::logic_error("history row without columns");
+  if (columns_.empty()) {
+    // The first row makes the header: names that the CSV header (name[unit], comma-separated)
+    // and HDF5 (/history/<name>, unique) can hold.
+    for (size_t c = 0; c < row.size(); ++c) {
+      const std::string& name = row.columns()[c].name;
+      if (name.empty() || name.find_first_of(",[]/ ") != std::string::npos)
+        throw std::logic_error("history column " + std::to_string(c + 1) + ": name '" + name +
+                               "' is empty or holds one of , [ ] / or a space");
+      for (size_t d = 0; d < c; ++d)
+        if (row.columns()[c].name == row.columns()[d].name)
+          throw std::logic_error("history column '" + row.columns()[c].name + "' appears twice (columns " +
+                                 std::to_string(d + 1) + " and " + std::to_string(c + 1) + ")");
+    }
+    columns_ = row.columns();
+    for (size_t c = 0; c < columns_.size(); ++c)
+      csv_ << (c ? "," : "") << columns_[c].name << "[" << columns_[c].unit << "]";
+    csv_ << "\n";
+  } else {
+    check_columns(row);
+  }
+  const std::vector<double>& values = row.values();
+  rows_.insert(rows_.end(), values.begin(), values.end());
   char buf[32];
-  for (size_t c = 0; c < row.size(); ++c) {
-    std::snprintf(buf, sizeof buf, "%.12g", row[c]);
+  for (size_t c = 0; c < values.size(); ++c) {
+    std::snprintf(buf, sizeof buf, "%.12g", values[c]);
     csv_ << (c ? "," : "") << buf;
   }
   csv_ << "\n";

@@ -51,17 +51,37 @@ struct CheckpointMeta {
 void write_checkpoint(const std::string& path, const Grid& grid, const FlowFields& fields, const CheckpointMeta& meta);
 CheckpointMeta read_checkpoint(const std::string& path, const Grid& grid, FlowFields& fields);
 
-// A time history: named columns with units; the CSV header reads name[unit].
-class History {
+// One row of a time history: its columns {name, unit, value} in order, made in one place
+// (Simulation::history_row) so that a column's name, unit and value cannot drift apart.
+class HistoryRow {
  public:
   struct Column { std::string name, unit; };
-  History(const std::string& run_dir, std::vector<Column> columns);
+  // Appends a column; returns *this for chaining.
+  HistoryRow& add(const std::string& name, const std::string& unit, double value);
   const std::vector<Column>& columns() const { return columns_; }
-  void append(const std::vector<double>& row);  // appends to history.csv and flushes it
-  void write_hdf5() const;                     // rewrites history.h5 atomically
-  size_t rows() const { return rows_.size() / columns_.size(); }
+  const std::vector<double>& values() const { return values_; }
+  size_t size() const { return values_.size(); }
 
  private:
+  std::vector<Column> columns_;
+  std::vector<double> values_;
+};
+
+// A time history: one table whose header is the columns of its first row; every later row must
+// carry the same names and units in the same order (std::logic_error naming the first column
+// that differs otherwise). history.csv's header reads name[unit]; history.h5 holds
+// /history/<name> with a `unit` attribute.
+class History {
+ public:
+  using Column = HistoryRow::Column;
+  explicit History(const std::string& run_dir);  // creates (truncates) history.csv
+  const std::vector<Column>& columns() const { return columns_; }
+  void append(const HistoryRow& row);  // appends to history.csv (the header with the first row) and flushes it
+  void write_hdf5() const;             // rewrites history.h5 atomically
+  size_t rows() const { return columns_.empty() ? 0 : rows_.size() / columns_.size(); }
+
+ private:
+  void check_columns(const HistoryRow& row) const;
   std::string run_dir_;
   std::vector<Column> columns_;
   std::vector<double> rows_;  // row-major

@@ -88,43 +88,96 @@ std::string non_finite_field(const Grid& grid, const FlowFields& f) {
 }
 }  // namespace
 
-std::vector<double> Simulation::history_row(const StepStats& st, double dt, double volume) const {
-  // Body columns: centre of mass, inertial frame, per metre of span in 2D (zero without a body).
-  double body[14] = {time_, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  double viscous[3] = {0, 0, 0};
-  if (body_) {
-    const auto& s = body_->rigid_body().state();
-    const Eigen::Vector3d w = s.attitude * s.angular_velocity;                 // inertial
-    const Eigen::Vector3d wdot = s.attitude * s.angular_acceleration;
-    const double span = body_->span();
-    double rotation[3][3], position[3];
-    body_->pose(false, rotation, position);
-    // Loads in inertial axes (grid axes rotated by the grid's attitude).
-    double f[3], m[3];
-    for (int a = 0; a < 3; ++a) {
-      f[a] = m[a] = viscous[a] = 0;
-      for (int b = 0; b < 3; ++b) {
-        f[a] += rotation[a][b] * st.loads.force[b] / span;
-        m[a] += rotation[a][b] * st.loads.moment[b] / span;
-        viscous[a] += rotation[a][b] * st.viscous_loads.force[b] / span;
-      }
+namespace {
+// The body's history quantities, inertial frame, loads per metre of span in 2D. Without a body
+// they are zero and the attitude is the identity.
+struct BodyHistory {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // centre of mass [m]
+  double roll = 0, theta = 0, yaw = 0;                 // [deg], see history_row
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // body -> inertial
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), angular_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero(), angular_acceleration = Eigen::Vector3d::Zero();
+  double force[3] = {0, 0, 0}, moment[3] = {0, 0, 0};  // pressure plus viscous, about the centre of mass
+  double viscous_force[3] = {0, 0, 0}, viscous_moment[3] = {0, 0, 0};
+  double z_low = 0;
+};
+
+BodyHistory body_history(const BodyMotion& body, const StepStats& st) {
+  BodyHistory h;
+  const auto& s = body.rigid_body().state();
+  h.position = s.position;
+  h.attitude = s.attitude;
+  // Euler angles of the z-y-x sequence, attitude = Rz(yaw) Ry(-theta) Rx(roll): roll and yaw are
+  // right-handed angles about x and z; theta is the nose-up pitch, minus the angle about y
+  // (bodies/rigid_body.hpp), asin of the nose's z component as bodies::pitch_deg says.
+  const Eigen::Matrix3d r = s.attitude.toRotationMatrix();
+  const double deg = 180 / 3.14159265358979323846;
+  h.roll = std::atan2(r(2, 1), r(2, 2)) * deg;
+  h.theta = bodies::pitch_deg(s.attitude);
+  h.yaw = std::atan2(r(1, 0), r(0, 0)) * deg;
+  h.velocity = s.velocity;
+  h.acceleration = s.acceleration;
+  h.angular_velocity = s.attitude * s.angular_velocity;  // body axes -> inertial
+  // d/dt (q w_body) = q dw_body/dt, since w x w = 0.
+  h.angular_acceleration = s.attitude * s.angular_acceleration;
+  const double span = body.span();
+  double rotation[3][3], position[3];
+  body.pose(false, rotation, position);
+  // Loads in inertial axes (grid axes rotated by the grid's attitude).
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      h.force[a] += rotation[a][b] * st.loads.force[b] / span;
+      h.moment[a] += rotation[a][b] * st.loads.moment[b] / span;
+      h.viscous_force[a] += rotation[a][b] * st.viscous_loads.force[b] / span;
+      h.viscous_moment[a] += rotation[a][b] * st.viscous_loads.moment[b] / span;
     }
-    const double values[14] = {time_, s.position[0], s.position[2], bodies::pitch_deg(s.attitude), s.velocity[0],
-                               s.velocity[2], s.acceleration[0], s.acceleration[2], w[1], wdot[1], f[0], f[2], m[1],
-                               body_->lowest_point_height()};
-    std::copy(values, values + 14, body);
-  }
-  std::vector<double> row(body, body + 14);
-  const double solver_columns[] = {double(step_), dt, volume, st.relative_mass_error, st.flow_courant, st.interface_courant,
-                                   double(st.vof_substeps), double(st.outer_iterations), st.outer_residual,
-                                   double(st.pressure_iterations), st.pressure_residual, st.pressure_seconds,
-                                   st.step_seconds, st.continuity_residual};
-  row.insert(row.end(), std::begin(solver_columns), std::end(solver_columns));
-  row.push_back(viscous[0]);
-  row.push_back(viscous[2]);
+  h.z_low = body.lowest_point_height();
+  return h;
+}
+}  // namespace
+
+HistoryRow Simulation::history_row(const StepStats& st, double dt, double volume) const {
+  // Every column's name, unit and value together: the header is the first row's names
+  // (docs/case_schema.md lists them). Names of the quantities plunge wrote before stay as they
+  // were; the wall-time columns start with wall_ so that comparisons can leave them out.
+  const BodyHistory b = body_ ? body_history(*body_, st) : BodyHistory();
+  const char* axis[3] = {"x", "y", "z"};
+  HistoryRow row;
+  row.add("t", "s", time_);
+  for (int a = 0; a < 3; ++a) row.add(axis[a], "m", b.position[a]);
+  row.add("roll", "deg", b.roll).add("theta", "deg", b.theta).add("yaw", "deg", b.yaw);
+  row.add("qw", "-", b.attitude.w()).add("qx", "-", b.attitude.x()).add("qy", "-", b.attitude.y());
+  row.add("qz", "-", b.attitude.z());
+  for (int a = 0; a < 3; ++a) row.add(std::string("v") + axis[a], "m/s", b.velocity[a]);
+  for (int a = 0; a < 3; ++a) row.add(std::string("w") + axis[a], "rad/s", b.angular_velocity[a]);
+  for (int a = 0; a < 3; ++a) row.add(std::string("a") + axis[a], "m/s2", b.acceleration[a]);
+  for (int a = 0; a < 3; ++a) row.add(std::string("w") + axis[a] + "_dot", "rad/s2", b.angular_acceleration[a]);
+  for (int a = 0; a < 3; ++a) row.add(std::string("F") + axis[a], "N", b.force[a]);
+  for (int a = 0; a < 3; ++a) row.add(std::string("M") + axis[a], "N.m", b.moment[a]);
+  for (int a = 0; a < 3; ++a) row.add(std::string("F") + axis[a] + "_pressure", "N", b.force[a] - b.viscous_force[a]);
+  for (int a = 0; a < 3; ++a)
+    row.add(std::string("M") + axis[a] + "_pressure", "N.m", b.moment[a] - b.viscous_moment[a]);
+  for (int a = 0; a < 3; ++a) row.add(std::string("F") + axis[a] + "_viscous", "N", b.viscous_force[a]);
+  for (int a = 0; a < 3; ++a) row.add(std::string("M") + axis[a] + "_viscous", "N.m", b.viscous_moment[a]);
+  row.add("z_low", "m", b.z_low);
+  row.add("step", "-", double(step_))
+      .add("dt", "s", dt)
+      .add("water_volume", "m^3", volume)
+      .add("mass_error", "-", st.relative_mass_error)
+      .add("courant", "-", st.flow_courant)
+      .add("interface_courant", "-", st.interface_courant)
+      .add("vof_substeps", "-", double(st.vof_substeps))
+      .add("outer_iterations", "-", double(st.outer_iterations))
+      .add("outer_residual", "-", st.outer_residual)
+      .add("body_residual", "-", st.body_residual)
+      .add("pressure_iterations", "-", double(st.pressure_iterations))
+      .add("pressure_residual", "-", st.pressure_residual)
+      .add("continuity_residual", "-", st.continuity_residual)
+      .add("wall_pressure_seconds", "s", st.pressure_seconds)
+      .add("wall_step_seconds", "s", st.step_seconds);
   if (body_) {
     const std::vector<double> probes = body_->probe_pressures(fields_.pressure);
-    row.insert(row.end(), probes.begin(), probes.end());
+    for (size_t n = 0; n < probes.size(); ++n) row.add("p_" + body_->probe_names()[n], "Pa", probes[n]);
   }
   return row;
 }
@@ -156,39 +209,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
   std::unique_ptr<SnapshotWriter> snapshots;
   if (write) {
     fs::create_directories(run_dir);
-    std::vector<History::Column> columns{{"t", "s"},
-                                              {"x", "m"},
-                                              {"z", "m"},
-                                              {"theta", "deg"},
-                                              {"vx", "m/s"},
-                                              {"vz", "m/s"},
-                                              {"ax", "m/s2"},
-                                              {"az", "m/s2"},
-                                              {"wy", "rad/s"},
-                                              {"wy_dot", "rad/s2"},
-                                              {"Fx", "N"},
-                                              {"Fz", "N"},
-                                              {"My", "N.m"},
-                                              {"z_low", "m"},
-                                              {"step", "-"},
-                                              {"dt", "s"},
-                                              {"water_volume", "m^3"},
-                                              {"mass_error", "-"},
-                                              {"courant", "-"},
-                                              {"interface_courant", "-"},
-                                              {"vof_substeps", "-"},
-                                              {"outer_iterations", "-"},
-                                              {"outer_residual", "-"},
-                                              {"pressure_iterations", "-"},
-                                              {"pressure_residual", "-"},
-                                              {"pressure_seconds", "s"},
-                                              {"step_seconds", "s"},
-                                              {"continuity_residual", "-"},
-                                              {"Fx_viscous", "N"},
-                                              {"Fz_viscous", "N"}};
-    if (body_)
-      for (const std::string& name : body_->probe_names()) columns.push_back({"p_" + name, "Pa"});
-    history = std::make_unique<History>(run_dir, columns);
+    history = std::make_unique<History>(run_dir);
     history->append(history_row(StepStats(), 0, volume0));
     history->write_hdf5();
     snapshots = std::make_unique<SnapshotWriter>(run_dir, case_.output.inertial_frame);

@@ -50,7 +50,8 @@ class Simulation {
 
  private:
   double next_dt(double dt) const;
-  std::vector<double> history_row(const StepStats& st, double dt, double volume) const;
+  // One row of the time history (all its columns: name, unit, value), after step_ at time_.
+  HistoryRow history_row(const StepStats& st, double dt, double volume) const;
 
   Case case_;
   Grid grid_;
