@@ -160,9 +160,14 @@ print("h5py" if h5py else "xml-only")
 
 TEST(Output, HistoryIsFlushedAsCsvAndWrittenAsHdf5) {
   const fs::path dir = fresh_dir("history");
-  History h(dir.string(), {{"t", "s"}, {"az", "m/s2"}});
-  h.append({0.0, 1.5});
-  h.append({0.001, -2.25});
+  History h(dir.string());
+  auto row = [](double t, double az) {
+    HistoryRow r;
+    r.add("t", "s", t).add("az", "m/s2", az);
+    return r;
+  };
+  h.append(row(0.0, 1.5));
+  h.append(row(0.001, -2.25));
   // Flushed at once: readable while the run goes on (or after it crashed).
   std::ifstream csv(dir / "history.csv");
   std::string header, row1, row2;
@@ -178,6 +183,5 @@ TEST(Output, HistoryIsFlushedAsCsvAndWrittenAsHdf5) {
   EXPECT_EQ(az[1], -2.25);
   h5::Handle set(H5Dopen2(file, "history/az", H5P_DEFAULT), H5Dclose, "az");
   EXPECT_EQ(h5::read_string_attribute(set, "unit"), "m/s2");
-  EXPECT_THROW(h.append({1.0}), std::logic_error);
   fs::remove_all(dir);
 }
