@@ -4,9 +4,10 @@
 // are there), or a path straight to a .csv or .h5 file.
 //
 // CSV: one header line, comma-separated, each column `name[unit]`, then one line per sample.
-// Lines starting with '#' are comments. Columns are matched by the name before '['; unknown
-// columns (solver statistics) are ignored. All quantities are in the inertial frame, z up,
-// 2D cases per metre of span:
+// Lines starting with '#' are comments. Columns are matched by the name before '[', never by
+// position; the others (`plunge run` writes the 6-DOF motion, loads, probes and solver
+// statistics: docs/case_schema.md, "The time history") are ignored. All quantities are in the
+// inertial frame, z up, 2D cases per metre of span; the columns it knows:
 //   t[s]  x[m]  z[m]  theta[deg]  vx[m/s]  vz[m/s]  ax[m/s2]  az[m/s2]  wy[rad/s]
 //   wy_dot[rad/s2]  Fx[N]  Fz[N]  My[N.m]  z_low[m]
 // (x, z: body reference point / centre of mass; theta: pitch, positive nose-up; az: upward
