@@ -10,9 +10,13 @@ endif()
 
 option(PLUNGE_ENABLE_TESTS "Build the GoogleTest suite" ON)
 option(PLUNGE_ENABLE_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(PLUNGE_ENABLE_KERNEL_CHECK "Build tests/cuda/all_kernels.cpp, which calls every kernel once" ON)
 
 # Kokkos >= 3.4: the OpenMP backend by default (scripts/bootstrap.sh builds one); a user's own
-# CUDA/HIP Kokkos comes in through -DKokkos_ROOT=...
+# CUDA/HIP Kokkos comes in through -DKokkos_ROOT=... With a CUDA Kokkos and CMAKE_CXX_COMPILER a
+# host compiler, Kokkos' config sends every compile and link of a target that uses Kokkos (its
+# commands carry -DKOKKOS_DEPENDENCE) through kokkos_launch_compiler to nvcc_wrapper; targets that
+# don't (plunge_host, plunge_analysis) stay with the host compiler.
 find_package(Kokkos 3.4 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -37,12 +41,26 @@ add_library(plunge::kernels ALIAS plunge_kernels)
 
 add_subdirectory(analysis)
 
+# Host-only readers (the TOML document, STL files): they include no Kokkos header and link no
+# Kokkos, so the host compiler builds them in a CUDA build too (nvcc's host pass fails on toml++).
+set(PLUNGE_HOST_SOURCES ${PROJECT_SOURCE_DIR}/solver/toml_tree.cpp ${PROJECT_SOURCE_DIR}/bodies/stl_reader.cpp)
+add_library(plunge_host STATIC ${PLUNGE_HOST_SOURCES})
+target_include_directories(plunge_host PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(plunge_host PUBLIC cxx_std_17)
+target_link_libraries(plunge_host PRIVATE tomlplusplus::tomlplusplus)
+add_library(plunge::host ALIAS plunge_host)
+
 # solver/ and bodies/: the simulation library.
 file(GLOB PLUNGE_CORE_SOURCES CONFIGURE_DEPENDS solver/*.cpp bodies/*.cpp)
+list(REMOVE_ITEM PLUNGE_CORE_SOURCES ${PLUNGE_HOST_SOURCES})
 add_library(plunge_core STATIC ${PLUNGE_CORE_SOURCES})
 target_include_directories(plunge_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(plunge_core PUBLIC plunge_kernels Eigen3::Eigen hdf5::hdf5
-                      tomlplusplus::tomlplusplus)
+target_link_libraries(plunge_core PUBLIC plunge_kernels plunge_host Eigen3::Eigen hdf5::hdf5)
+if(Kokkos_ENABLE_CUDA)
+  # Eigen is host-only here (the rigid body, the coarse multigrid solve): without this, nvcc
+  # compiles Eigen's CUDA paths too and warns on every file that includes it (#20015-D).
+  target_compile_definitions(plunge_core PUBLIC EIGEN_NO_CUDA)
+endif()
 add_library(plunge::core ALIAS plunge_core)
 
 # The built-in default case, compiled into the program so `plunge run` needs no file.
@@ -62,4 +80,14 @@ if(PLUNGE_ENABLE_TESTS)
 endif()
 if(PLUNGE_ENABLE_BENCH)
   add_subdirectory(bench)
+endif()
+# Every kernel of kernels/ and bodies/ called once on a tiny grid: the CUDA compile check
+# (scripts/build.sh with PLUNGE_BACKEND=cuda) and, on the host backends, a test that runs it.
+if(PLUNGE_ENABLE_KERNEL_CHECK)
+  add_executable(plunge_all_kernels tests/cuda/all_kernels.cpp)
+  target_link_libraries(plunge_all_kernels PRIVATE plunge_core)
+  if(PLUNGE_ENABLE_TESTS AND NOT Kokkos_ENABLE_CUDA)
+    add_test(NAME KernelCheck.AllKernelsRun COMMAND plunge_all_kernels)
+    set_tests_properties(KernelCheck.AllKernelsRun PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
+  endif()
 endif()

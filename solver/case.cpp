@@ -1,7 +1,6 @@
 #include "solver/case.hpp"
 
-#define TOML_EXCEPTIONS 1
-#include <toml++/toml.h>
+#include "solver/toml_tree.hpp"
 
 #include <cctype>
 #include <cmath>
@@ -63,13 +62,13 @@ std::string fmt(double v) {
 // rest, so a misspelt key is an error, not a silently ignored setting.
 class TableReader {
  public:
-  TableReader(const toml::table* table, std::string path, const std::string& file, int line)
+  TableReader(const TomlNode* table, std::string path, const std::string& file, int line)
       : table_(table), path_(std::move(path)), file_(file), line_(line) {}
 
   bool present() const { return table_ != nullptr; }
 
-  [[noreturn]] void fail_at(const toml::node* node, const std::string& key, const std::string& what) const {
-    const int line = node ? static_cast<int>(node->source().begin.line) : line_;
+  [[noreturn]] void fail_at(const TomlNode* node, const std::string& key, const std::string& what) const {
+    const int line = node ? node->line : line_;
     throw CaseError(file_ + ":" + std::to_string(line) + ": " + qualified(key) + ": " + what);
   }
 
@@ -77,21 +76,20 @@ class TableReader {
     return path_.empty() ? key : (key.empty() ? path_ : path_ + "." + key);
   }
 
-  const toml::node* node(const std::string& key) {
+  const TomlNode* node(const std::string& key) {
     known_.insert(key);
     return table_ ? table_->get(key) : nullptr;
   }
 
   double number(const std::string& key, double fallback, double lo, double hi, bool lo_open = false,
                 bool required = false) {
-    const toml::node* n = node(key);
+    const TomlNode* n = node(key);
     if (!n) {
       if (required) fail_at(nullptr, key, "is required (a number)");
       return fallback;
     }
-    if (!(n->is_integer() || n->is_floating_point()))
-      fail_at(n, key, std::string("must be a number, not a ") + type_name(*n));
-    const double v = n->value<double>().value();
+    if (!n->is_number()) fail_at(n, key, std::string("must be a number, not a ") + type_name(*n));
+    const double v = n->number;
     const bool below = lo_open ? !(v > lo) : !(v >= lo);
     if (!std::isfinite(v) || below || !(v <= hi))
       fail_at(n, key, "= " + fmt(v) + " is outside " + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]");
@@ -99,35 +97,37 @@ class TableReader {
   }
 
   long integer(const std::string& key, long fallback, long lo, long hi) {
-    const toml::node* n = node(key);
+    const TomlNode* n = node(key);
     if (!n) return fallback;
-    if (!n->is_integer()) fail_at(n, key, std::string("must be an integer, not a ") + type_name(*n));
-    const long v = static_cast<long>(n->value<int64_t>().value());
+    if (n->type != TomlNode::Type::integer)
+      fail_at(n, key, std::string("must be an integer, not a ") + type_name(*n));
+    const long v = static_cast<long>(n->integer);
     if (v < lo || v > hi)
       fail_at(n, key, "= " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return v;
   }
 
   bool boolean(const std::string& key, bool fallback) {
-    const toml::node* n = node(key);
+    const TomlNode* n = node(key);
     if (!n) return fallback;
-    if (!n->is_boolean()) fail_at(n, key, std::string("must be true or false, not a ") + type_name(*n));
-    return n->value<bool>().value();
+    if (n->type != TomlNode::Type::boolean)
+      fail_at(n, key, std::string("must be true or false, not a ") + type_name(*n));
+    return n->boolean;
   }
 
   std::string string(const std::string& key, const std::string& fallback) {
-    const toml::node* n = node(key);
+    const TomlNode* n = node(key);
     if (!n) return fallback;
-    if (!n->is_string()) fail_at(n, key, std::string("must be a string, not a ") + type_name(*n));
-    return n->value<std::string>().value();
+    if (n->type != TomlNode::Type::string) fail_at(n, key, std::string("must be a string, not a ") + type_name(*n));
+    return n->text;
   }
 
   template <class Enum, size_t N>
   Enum choice(const std::string& key, Enum fallback, const std::array<Enum, N>& options) {
-    const toml::node* n = node(key);
+    const TomlNode* n = node(key);
     if (!n) return fallback;
-    if (!n->is_string()) fail_at(n, key, std::string("must be a string, not a ") + type_name(*n));
-    const std::string v = n->value<std::string>().value();
+    if (n->type != TomlNode::Type::string) fail_at(n, key, std::string("must be a string, not a ") + type_name(*n));
+    const std::string v = n->text;
     std::string list;
     for (Enum e : options) {
       if (v == to_string(e)) return e;
@@ -137,81 +137,76 @@ class TableReader {
   }
 
   std::vector<double> numbers(const std::string& key, size_t count, bool required = false) {
-    const toml::node* n = node(key);
+    const TomlNode* n = node(key);
     if (!n) {
       if (required) fail_at(nullptr, key, "is required (an array of " + std::to_string(count) + " numbers)");
       return {};
     }
-    const toml::array* a = n->as_array();
-    if (!a || a->size() != count)
+    if (n->type != TomlNode::Type::array || n->items.size() != count)
       fail_at(n, key, "must be an array of " + std::to_string(count) + " numbers");
     std::vector<double> out;
-    for (const toml::node& e : *a) {
-      if (!(e.is_integer() || e.is_floating_point()) || !std::isfinite(e.value<double>().value()))
-        fail_at(&e, key, "must hold finite numbers only");
-      out.push_back(e.value<double>().value());
+    for (const TomlNode& e : n->items) {
+      if (!e.is_number() || !std::isfinite(e.number)) fail_at(&e, key, "must hold finite numbers only");
+      out.push_back(e.number);
     }
     return out;
   }
 
   std::vector<std::string> strings(const std::string& key) {
-    const toml::node* n = node(key);
+    const TomlNode* n = node(key);
     if (!n) return {};
-    const toml::array* a = n->as_array();
-    if (!a) fail_at(n, key, "must be an array of strings");
+    if (n->type != TomlNode::Type::array) fail_at(n, key, "must be an array of strings");
     std::vector<std::string> out;
-    for (const toml::node& e : *a) {
-      if (!e.is_string()) fail_at(&e, key, "must hold strings only");
-      out.push_back(e.value<std::string>().value());
+    for (const TomlNode& e : n->items) {
+      if (e.type != TomlNode::Type::string) fail_at(&e, key, "must hold strings only");
+      out.push_back(e.text);
     }
     return out;
   }
 
   TableReader sub(const std::string& key) {
-    const toml::node* n = node(key);
-    if (n && !n->is_table()) fail_at(n, key, std::string("must be a table, not a ") + type_name(*n));
-    return TableReader(n ? n->as_table() : nullptr, qualified(key), file_,
-                       n ? static_cast<int>(n->source().begin.line) : line_);
+    const TomlNode* n = node(key);
+    if (n && n->type != TomlNode::Type::table) fail_at(n, key, std::string("must be a table, not a ") + type_name(*n));
+    return TableReader(n, qualified(key), file_, n ? n->line : line_);
   }
 
   // [[key]] arrays of tables.
   std::vector<TableReader> subs(const std::string& key) {
-    const toml::node* n = node(key);
+    const TomlNode* n = node(key);
     std::vector<TableReader> out;
     if (!n) return out;
-    const toml::array* a = n->as_array();
-    if (!a) fail_at(n, key, "must be an array of tables ([[" + qualified(key) + "]])");
-    for (const toml::node& e : *a) {
-      if (!e.is_table()) fail_at(&e, key, "must be an array of tables ([[" + qualified(key) + "]])");
-      out.emplace_back(e.as_table(), qualified(key), file_, static_cast<int>(e.source().begin.line));
+    if (n->type != TomlNode::Type::array) fail_at(n, key, "must be an array of tables ([[" + qualified(key) + "]])");
+    for (const TomlNode& e : n->items) {
+      if (e.type != TomlNode::Type::table) fail_at(&e, key, "must be an array of tables ([[" + qualified(key) + "]])");
+      out.emplace_back(&e, qualified(key), file_, e.line);
     }
     return out;
   }
 
   void finish() const {
     if (!table_) return;
-    for (auto&& [k, v] : *table_) {
-      const std::string key(k.str());
+    for (std::size_t m = 0; m < table_->keys.size(); ++m) {
+      const std::string& key = table_->keys[m];
       if (known_.count(key)) continue;
       std::string list;
       for (const auto& s : known_) list += (list.empty() ? "" : ", ") + s;
-      fail_at(&v, key, "unknown key (known here: " + list + ")");
+      fail_at(&table_->items[m], key, "unknown key (known here: " + list + ")");
     }
   }
 
  private:
-  static const char* type_name(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::string: return "string";
-      case toml::node_type::integer: return "integer";
-      case toml::node_type::floating_point: return "float";
-      case toml::node_type::boolean: return "boolean";
-      case toml::node_type::array: return "array";
-      case toml::node_type::table: return "table";
+  static const char* type_name(const TomlNode& n) {
+    switch (n.type) {
+      case TomlNode::Type::string: return "string";
+      case TomlNode::Type::integer: return "integer";
+      case TomlNode::Type::floating_point: return "float";
+      case TomlNode::Type::boolean: return "boolean";
+      case TomlNode::Type::array: return "array";
+      case TomlNode::Type::table: return "table";
       default: return "date/time";
     }
   }
-  const toml::table* table_;
+  const TomlNode* table_;
   std::string path_;
   std::string file_;
   int line_;
@@ -223,17 +218,17 @@ constexpr double huge = 1e30;
 AxisSpec read_axis(TableReader t, const char* name) {
   AxisSpec a;
   if (!t.present()) t.fail_at(nullptr, "", std::string("table [grid.") + name + "] is required");
-  a.lo = t.number("lo", 0, -huge, huge, false, true);
-  a.hi = t.number("hi", 1, -huge, huge, false, true);
+  a.lo = t.number("lo", a.lo, -huge, huge, false, true);
+  a.hi = t.number("hi", a.hi, -huge, huge, false, true);
   if (!(a.hi > a.lo)) t.fail_at(t.node("hi"), "hi", "= " + fmt(a.hi) + " must be greater than lo = " + fmt(a.lo));
-  a.cells = static_cast<int>(t.integer("cells", 0, 1, 1 << 24));
-  a.stretch_ratio = t.number("stretch_ratio", 1.1, 1.0, 2.0);
-  a.max_spacing = t.number("max_spacing", 0, 0, huge, true);
+  a.cells = static_cast<int>(t.integer("cells", a.cells, 1, 1 << 24));
+  a.stretch_ratio = t.number("stretch_ratio", a.stretch_ratio, 1.0, 2.0);
+  a.max_spacing = t.number("max_spacing", a.max_spacing, 0, huge, true);
   for (TableReader z : t.subs("zones")) {
     RefinedZone zone;
-    zone.lo = z.number("lo", 0, -huge, huge, false, true);
-    zone.hi = z.number("hi", 0, -huge, huge, false, true);
-    zone.spacing = z.number("spacing", 0, 0, huge, true, true);
+    zone.lo = z.number("lo", zone.lo, -huge, huge, false, true);
+    zone.hi = z.number("hi", zone.hi, -huge, huge, false, true);
+    zone.spacing = z.number("spacing", zone.spacing, 0, huge, true, true);
     if (!(zone.hi > zone.lo)) z.fail_at(z.node("hi"), "hi", "must be greater than lo");
     if (zone.lo < a.lo || zone.hi > a.hi)
       z.fail_at(z.node("lo"), "lo", "zone [" + fmt(zone.lo) + ", " + fmt(zone.hi) + "] lies outside [" +
@@ -261,13 +256,14 @@ std::array<double, 3> triple(TableReader& t, const std::string& key, std::array<
 
 }  // namespace
 
+// Every default is the member initialiser in solver/case.hpp: each key's fallback is the value
+// the struct already holds.
 Case parse_case(const std::string& text, const std::string& source) {
-  toml::table root;
+  TomlNode root;
   try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw CaseError(source + ":" + std::to_string(e.source().begin.line) + ": " +
-                    std::string(e.description()));
+    root = parse_toml(text, source);
+  } catch (const TomlSyntaxError& e) {
+    throw CaseError(source + ":" + std::to_string(e.line) + ": " + e.what());
   }
   Case c;
   c.source = source;
@@ -275,10 +271,10 @@ Case parse_case(const std::string& text, const std::string& source) {
 
   {
     TableReader t = top.sub("case");
-    c.name = t.string("name", "case");
+    c.name = t.string("name", c.name);
     if (c.name.empty() || c.name.find_first_of("/\\ \t") != std::string::npos)
       t.fail_at(t.node("name"), "name", "\"" + c.name + "\" must be non-empty, without spaces or slashes");
-    c.description = t.string("description", "");
+    c.description = t.string("description", c.description);
     t.finish();
   }
   {
@@ -290,11 +286,11 @@ Case parse_case(const std::string& text, const std::string& source) {
   }
   {
     TableReader f = top.sub("fluids");
-    c.fluids.water_density = f.number("water_density", 998.2, 0, huge, true);
-    c.fluids.water_viscosity = f.number("water_viscosity", 1.003e-3, 0, huge);
-    c.fluids.air_density = f.number("air_density", 1.225, 0, huge, true);
-    c.fluids.air_viscosity = f.number("air_viscosity", 1.7894e-5, 0, huge);
-    c.fluids.gravity = f.number("gravity", 9.81, 0, 1000);
+    c.fluids.water_density = f.number("water_density", c.fluids.water_density, 0, huge, true);
+    c.fluids.water_viscosity = f.number("water_viscosity", c.fluids.water_viscosity, 0, huge);
+    c.fluids.air_density = f.number("air_density", c.fluids.air_density, 0, huge, true);
+    c.fluids.air_viscosity = f.number("air_viscosity", c.fluids.air_viscosity, 0, huge);
+    c.fluids.gravity = f.number("gravity", c.fluids.gravity, 0, 1000);
     if (c.fluids.air_density > c.fluids.water_density)
       f.fail_at(f.node("air_density"), "air_density", "must not exceed water_density (the heavy phase is water)");
     f.finish();
@@ -334,29 +330,29 @@ Case parse_case(const std::string& text, const std::string& source) {
     TableReader b = top.sub("body");
     const std::array<BodyType, 4> types{BodyType::none, BodyType::wedge, BodyType::asymmetric_wedge, BodyType::stl};
     Body& body = c.body;
-    body.type = b.choice("type", BodyType::none, types);
+    body.type = b.choice("type", body.type, types);
     const bool has_body = body.type != BodyType::none;
     if (body.type == BodyType::wedge) {
-      body.deadrise_deg = b.number("deadrise_deg", 0, 0, 90, true, true);
+      body.deadrise_deg = b.number("deadrise_deg", body.deadrise_deg, 0, 90, true, true);
       if (body.deadrise_deg >= 90) b.fail_at(b.node("deadrise_deg"), "deadrise_deg", "= 90 is not a wedge");
-      body.half_width = b.number("half_width", 0, 0, huge, true, true);
+      body.half_width = b.number("half_width", body.half_width, 0, huge, true, true);
     } else if (body.type == BodyType::asymmetric_wedge) {
-      body.beta_left_deg = b.number("beta_left_deg", 0, 0, 89.999, true, true);
-      body.beta_right_deg = b.number("beta_right_deg", 0, 0, 89.999, true, true);
-      body.height = b.number("height", 0, 0, huge, true, true);
+      body.beta_left_deg = b.number("beta_left_deg", body.beta_left_deg, 0, 89.999, true, true);
+      body.beta_right_deg = b.number("beta_right_deg", body.beta_right_deg, 0, 89.999, true, true);
+      body.height = b.number("height", body.height, 0, huge, true, true);
     } else if (body.type == BodyType::stl) {
-      body.stl_file = b.string("file", "");
+      body.stl_file = b.string("file", body.stl_file);
       if (body.stl_file.empty()) b.fail_at(b.node("file"), "file", "is required for type = \"stl\"");
     }
     if (has_body) {
-      body.mass = b.number("mass", 0, 0, huge, true, true);
-      body.inertia = triple(b, "inertia", {0, 0, 0});
+      body.mass = b.number("mass", body.mass, 0, huge, true, true);
+      body.inertia = triple(b, "inertia", body.inertia);
       for (double v : body.inertia)
         if (v < 0) b.fail_at(b.node("inertia"), "inertia", "moments of inertia must not be negative");
-      body.centre_of_mass = triple(b, "centre_of_mass", {0, 0, 0});
-      body.position = triple(b, "position", {0, 0, 0});
-      body.pitch_deg = b.number("pitch_deg", 0, -90, 90);
-      body.half_model = b.boolean("half_model", false);
+      body.centre_of_mass = triple(b, "centre_of_mass", body.centre_of_mass);
+      body.position = triple(b, "position", body.position);
+      body.pitch_deg = b.number("pitch_deg", body.pitch_deg, -90, 90);
+      body.half_model = b.boolean("half_model", body.half_model);
       auto am = b.numbers("added_mass", 6);
       for (size_t a = 0; a < am.size(); ++a) {
         if (am[a] < 0) b.fail_at(b.node("added_mass"), "added_mass", "must not be negative");
@@ -365,14 +361,14 @@ Case parse_case(const std::string& text, const std::string& source) {
       std::set<std::string> names;
       for (TableReader pr : b.subs("probes")) {
         Probe probe;
-        probe.name = pr.string("name", "");
+        probe.name = pr.string("name", probe.name);
         if (probe.name.empty()) pr.fail_at(pr.node("name"), "name", "is required (the history column is p_<name>)");
         for (char ch : probe.name)
           if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'))
             pr.fail_at(pr.node("name"), "name", "\"" + probe.name + "\": use letters, digits and _ only");
         if (!names.insert(probe.name).second) pr.fail_at(pr.node("name"), "name", "\"" + probe.name + "\" is used twice");
         if (!pr.node("position")) pr.fail_at(nullptr, "position", "is required ([x, y, z] in m)");
-        probe.position = triple(pr, "position", {0, 0, 0});
+        probe.position = triple(pr, "position", probe.position);
         pr.finish();
         body.probes.push_back(probe);
       }
@@ -382,9 +378,9 @@ Case parse_case(const std::string& text, const std::string& source) {
   {
     TableReader m = top.sub("motion");
     const std::array<MotionMode, 3> modes{MotionMode::fixed, MotionMode::prescribed, MotionMode::free};
-    c.motion.mode = m.choice("mode", MotionMode::fixed, modes);
-    c.motion.velocity = triple(m, "velocity", {0, 0, 0});
-    c.motion.pitch_rate = m.number("pitch_rate", 0, -huge, huge);
+    c.motion.mode = m.choice("mode", c.motion.mode, modes);
+    c.motion.velocity = triple(m, "velocity", c.motion.velocity);
+    c.motion.pitch_rate = m.number("pitch_rate", c.motion.pitch_rate, -huge, huge);
     c.motion.free_dofs = m.strings("free_dofs");
     const std::set<std::string> dofs{"surge", "sway", "heave", "roll", "pitch", "yaw"};
     for (const auto& d : c.motion.free_dofs)
@@ -399,20 +395,20 @@ Case parse_case(const std::string& text, const std::string& source) {
   {
     TableReader t = top.sub("time");
     TimeControl& tc = c.time;
-    tc.end = t.number("end", 1.0, 0, huge, true);
-    tc.dt = t.number("dt", 1e-3, 0, huge, true);
-    tc.adaptive = t.boolean("adaptive", false);
-    tc.max_courant = t.number("max_courant", 0.5, 0, 10, true);
-    tc.courant_water_only = t.boolean("courant_water_only", false);
+    tc.end = t.number("end", tc.end, 0, huge, true);
+    tc.dt = t.number("dt", tc.dt, 0, huge, true);
+    tc.adaptive = t.boolean("adaptive", tc.adaptive);
+    tc.max_courant = t.number("max_courant", tc.max_courant, 0, 10, true);
+    tc.courant_water_only = t.boolean("courant_water_only", tc.courant_water_only);
     tc.max_air_courant = t.number("max_air_courant", std::max(tc.max_air_courant, tc.max_courant), 0, 10, true);
     if (tc.courant_water_only && tc.max_air_courant < tc.max_courant)
       t.fail_at(t.node("max_air_courant"), "max_air_courant",
                 "= " + fmt(tc.max_air_courant) + " is below max_courant = " + fmt(tc.max_courant) +
                     " (the all-cell bound must be the looser one)");
     tc.max_interface_courant = t.number("max_interface_courant", tc.max_interface_courant, 0, 1, true);
-    tc.dt_min = t.number("dt_min", 1e-8, 0, huge, true);
-    tc.dt_max = t.number("dt_max", 1e-2, 0, huge, true);
-    tc.max_steps = t.integer("max_steps", 0, 0, 1L << 40);
+    tc.dt_min = t.number("dt_min", tc.dt_min, 0, huge, true);
+    tc.dt_max = t.number("dt_max", tc.dt_max, 0, huge, true);
+    tc.max_steps = t.integer("max_steps", tc.max_steps, 0, 1L << 40);
     if (tc.dt_min > tc.dt_max) t.fail_at(t.node("dt_min"), "dt_min", "must not exceed dt_max");
     if (tc.adaptive && (tc.dt < tc.dt_min || tc.dt > tc.dt_max))
       t.fail_at(t.node("dt"), "dt", "= " + fmt(tc.dt) + " is outside [dt_min, dt_max]");
@@ -448,10 +444,10 @@ Case parse_case(const std::string& text, const std::string& source) {
     TableReader o = top.sub("output");
     c.output.dir = o.string("dir", "runs/" + c.name);
     if (c.output.dir.empty()) o.fail_at(o.node("dir"), "dir", "must not be empty");
-    c.output.snapshot_interval = o.number("snapshot_interval", 0, 0, huge);
-    c.output.history_interval = o.integer("history_interval", 1, 1, 1L << 40);
-    c.output.checkpoint_interval = o.number("checkpoint_interval", 0, 0, huge);
-    c.output.inertial_frame = o.boolean("inertial_frame", true);
+    c.output.snapshot_interval = o.number("snapshot_interval", c.output.snapshot_interval, 0, huge);
+    c.output.history_interval = o.integer("history_interval", c.output.history_interval, 1, 1L << 40);
+    c.output.checkpoint_interval = o.number("checkpoint_interval", c.output.checkpoint_interval, 0, huge);
+    c.output.inertial_frame = o.boolean("inertial_frame", c.output.inertial_frame);
     o.finish();
   }
   top.finish();

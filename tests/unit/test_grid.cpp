@@ -94,14 +94,17 @@ TEST(Grid, MetricViewsHoldCentresWidthsAndMirroredGhosts) {
   }
 }
 
-namespace {
+// Not in an anonymous namespace: nvcc rejects an extended __host__ __device__ lambda (KOKKOS_LAMBDA)
+// in a function with internal linkage.
+namespace plunge::test {
 long count_points(const IndexBox& box) {
   long count = 0;
   Kokkos::parallel_reduce(
       "test::count", policy(box), KOKKOS_LAMBDA(int, int, int, long& acc) { acc += 1; }, count);
   return count;
 }
-}  // namespace
+}  // namespace plunge::test
+using plunge::test::count_points;
 
 TEST(Grid, NamedIndexRangesCoverTheirBoxes) {
   Grid grid(uniform_axis(0, 1, 7), uniform_axis(0, 1, 5), uniform_axis(0, 1, 3));

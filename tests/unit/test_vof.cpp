@@ -85,6 +85,11 @@ void fill_random(const View3& v, unsigned seed, double lo, double hi) {
 
 HostView3 to_host(const View3& v) { return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v); }
 
+}  // namespace
+
+// Not in the anonymous namespace: nvcc rejects an extended __host__ __device__ lambda
+// (KOKKOS_LAMBDA) in a function with internal linkage.
+namespace plunge::test {
 // Zero-gradient ghost layers: each ghost cell copies the nearest interior cell.
 void fill_zero_gradient(const IndexBox& interior, const CellField& alpha) {
   const IndexBox in = interior;
@@ -98,6 +103,10 @@ void fill_zero_gradient(const IndexBox& interior, const CellField& alpha) {
         if (ii != i || jj != j || kk != k) alpha(i, j, k) = alpha(ii, jj, kk);
       });
 }
+}  // namespace plunge::test
+
+namespace {
+using plunge::test::fill_zero_gradient;
 
 std::function<void(const CellField&)> zero_gradient_filler(const Grid& grid) {
   const IndexBox interior = grid.range(Range::interior);
