@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# One idempotent step that makes this machine able to build plunge (DESIGN.md section 3).
+# One idempotent step that makes this machine able to build plunge (docs/architecture.md section 8).
 #  - installs the Debian packages plunge builds against (only those missing);
 #  - where no Kokkos with the OpenMP backend is found, builds Kokkos from the source of
 #    Debian's trilinos package (Debian's binary libtrilinos-kokkos-dev has only Serial)

@@ -1,4 +1,4 @@
-// Run output (DESIGN.md section 4.6): field snapshots in HDF5 with XDMF sidecars for ParaView,
+// Run output (docs/architecture.md section 6): field snapshots in HDF5 with XDMF sidecars for ParaView,
 // checkpoints that restart a run bit for bit, and time histories in CSV and HDF5.
 //
 // Every file is written under a temporary name and renamed into place, so an interrupted run

@@ -1,4 +1,4 @@
-// One run of a case: grid, fields, the time loop, progress output and files (DESIGN.md 4.2, 4.6).
+// One run of a case: grid, fields, the time loop, progress output and files (docs/architecture.md sections 4, 6).
 #pragma once
 
 #include "solver/body_motion.hpp"
