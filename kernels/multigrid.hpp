@@ -1,4 +1,4 @@
-// Kernels of the multigrid-preconditioned CG pressure solve (MG-PCG; the host loop and the
+// Kernels of the multigrid-preconditioned CG pressure solve (MG-PCG; the V-cycle and the
 // level hierarchy are in solver/multigrid.cpp, the method and its measurements in
 // docs/multigrid.md). The preconditioner M ~ A^-1 is one symmetric V-cycle from a zero guess:
 //   per level, fine to coarse:  smooth (zebra lines along anisotropic axes, else red-black

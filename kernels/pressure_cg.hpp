@@ -1,5 +1,5 @@
 // Kernels of the preconditioned conjugate-gradient solve of the pressure correction A p' = b
-// (kernels/poisson.hpp; the host loop is solver/pressure_solver.cpp). A is symmetric positive
+// (kernels/poisson.hpp; the host loop is solver/conjugate_gradient.hpp). A is symmetric positive
 // (semi-)definite, so CG minimises the A-norm of the error over the Krylov space; Jacobi
 // (1 / A_PP) is the baseline preconditioner: at a 1000:1 density ratio it removes the scale of
 // the coefficient jump, though not the growth of the iteration count with the grid (multigrid

@@ -89,36 +89,41 @@ std::vector<double> build_axis_nodes(const AxisSpec& a, const std::string& axis)
   return nodes;
 }
 
-Grid::Grid(const AxisSpec& x, const AxisSpec& y, const AxisSpec& z) {
-  const AxisSpec* specs[3] = {&x, &y, &z};
+GridMetric make_grid_metric(const std::vector<double> (&nodes)[3], int ghosts, const std::string& label_prefix) {
   const char* names[3] = {"x", "y", "z"};
-  metric_.ng = ghosts;
+  GridMetric m;
+  m.ng = ghosts;
   for (int d = 0; d < 3; ++d) {
-    nodes_[d] = build_axis_nodes(*specs[d], names[d]);
-    const int n = static_cast<int>(nodes_[d].size()) - 1;
-    metric_.n[d] = n;
+    const int n = static_cast<int>(nodes[d].size()) - 1;
+    m.n[d] = n;
     const int np = n + 2 * ghosts;
-    const std::string axis = names[d];
-    metric_.face[d] = View1("grid::face_" + axis, np + 1);
-    metric_.centre[d] = View1("grid::centre_" + axis, np);
-    metric_.width[d] = View1("grid::width_" + axis, np);
-    auto face = Kokkos::create_mirror_view(metric_.face[d]);
-    auto centre = Kokkos::create_mirror_view(metric_.centre[d]);
-    auto width = Kokkos::create_mirror_view(metric_.width[d]);
-    for (int i = 0; i <= n; ++i) face(ghosts + i) = nodes_[d][i];
-    // Ghost cells mirror the boundary cells, so a symmetry plane sees the same spacing each side.
-    for (int m = 1; m <= ghosts; ++m) {
-      face(ghosts - m) = 2 * nodes_[d][0] - nodes_[d][std::min(m, n)];
-      face(ghosts + n + m) = 2 * nodes_[d][n] - nodes_[d][std::max(n - m, 0)];
+    m.face[d] = View1(label_prefix + "face_" + names[d], np + 1);
+    m.centre[d] = View1(label_prefix + "centre_" + names[d], np);
+    m.width[d] = View1(label_prefix + "width_" + names[d], np);
+    auto face = Kokkos::create_mirror_view(m.face[d]);
+    auto centre = Kokkos::create_mirror_view(m.centre[d]);
+    auto width = Kokkos::create_mirror_view(m.width[d]);
+    for (int i = 0; i <= n; ++i) face(ghosts + i) = nodes[d][i];
+    for (int g = 1; g <= ghosts; ++g) {
+      face(ghosts - g) = 2 * nodes[d][0] - nodes[d][std::min(g, n)];
+      face(ghosts + n + g) = 2 * nodes[d][n] - nodes[d][std::max(n - g, 0)];
     }
     for (int i = 0; i < np; ++i) {
       width(i) = face(i + 1) - face(i);
       centre(i) = 0.5 * (face(i) + face(i + 1));
     }
-    Kokkos::deep_copy(metric_.face[d], face);
-    Kokkos::deep_copy(metric_.centre[d], centre);
-    Kokkos::deep_copy(metric_.width[d], width);
+    Kokkos::deep_copy(m.face[d], face);
+    Kokkos::deep_copy(m.centre[d], centre);
+    Kokkos::deep_copy(m.width[d], width);
   }
+  return m;
+}
+
+Grid::Grid(const AxisSpec& x, const AxisSpec& y, const AxisSpec& z) {
+  const AxisSpec* specs[3] = {&x, &y, &z};
+  const char* names[3] = {"x", "y", "z"};
+  for (int d = 0; d < 3; ++d) nodes_[d] = build_axis_nodes(*specs[d], names[d]);
+  metric_ = make_grid_metric(nodes_, ghosts, "grid::");
 }
 
 IndexBox Grid::range(Range r) const {

@@ -33,6 +33,12 @@ struct AxisSpec {
 // Nodes (faces) of one axis, from lo to hi inclusive. Throws std::invalid_argument on a bad spec.
 std::vector<double> build_axis_nodes(const AxisSpec& spec, const std::string& axis_name = "axis");
 
+// The GridMetric of the interior faces `nodes` (n + 1 per axis) with `ghosts` ghost layers each
+// side; ghost cells mirror the boundary cells, so a symmetry plane sees the same spacing each side.
+// Grid builds its metric with it, and the multigrid hierarchy its coarse levels' (solver/multigrid.cpp).
+// Views are labelled label_prefix + "face_x" and so on.
+GridMetric make_grid_metric(const std::vector<double> (&nodes)[3], int ghosts, const std::string& label_prefix);
+
 enum class Range { interior, with_ghosts, x_faces, y_faces, z_faces };
 
 class Grid {

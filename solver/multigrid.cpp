@@ -1,7 +1,8 @@
 // Host side of MG-PCG (see solver/multigrid.hpp for the equation and the hierarchy,
 // kernels/multigrid.hpp for the kernels, docs/multigrid.md for the choices and measurements):
 // the coarse geometry, the coarsest level's dense pseudo-inverse (Eigen, on the host: at most
-// max_coarse_cells unknowns), the V-cycle and the CG loop.
+// max_coarse_cells unknowns), the V-cycle, and the V-cycle as the preconditioner of the CG loop
+// shared with Jacobi-PCG (solver/conjugate_gradient.hpp).
 #include "solver/multigrid.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -12,50 +13,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "kernels/pressure_cg.hpp"
+#include "solver/conjugate_gradient.hpp"
 
 namespace plunge::solver {
 
 namespace {
 
 const char* const axis_name[3] = {"x", "y", "z"};
-
-std::string extents(const View3& v) {
-  return "(" + std::to_string(v.extent(0)) + ", " + std::to_string(v.extent(1)) + ", " + std::to_string(v.extent(2)) +
-         ")";
-}
-
-// A GridMetric with 2 ghost layers whose interior faces are `nodes` (n + 1 per axis); ghost
-// cells mirror the boundary cells, as solver::Grid does.
-GridMetric make_metric(const std::vector<double> (&nodes)[3], int ghosts, int level) {
-  GridMetric m;
-  m.ng = ghosts;
-  for (int d = 0; d < 3; ++d) {
-    const int n = static_cast<int>(nodes[d].size()) - 1;
-    m.n[d] = n;
-    const int np = n + 2 * ghosts;
-    const std::string tag = "mg::level" + std::to_string(level) + "_";
-    m.face[d] = View1(tag + "face_" + axis_name[d], np + 1);
-    m.centre[d] = View1(tag + "centre_" + axis_name[d], np);
-    m.width[d] = View1(tag + "width_" + axis_name[d], np);
-    auto face = Kokkos::create_mirror_view(m.face[d]);
-    auto centre = Kokkos::create_mirror_view(m.centre[d]);
-    auto width = Kokkos::create_mirror_view(m.width[d]);
-    for (int i = 0; i <= n; ++i) face(ghosts + i) = nodes[d][i];
-    for (int g = 1; g <= ghosts; ++g) {
-      face(ghosts - g) = 2 * nodes[d][0] - nodes[d][std::min(g, n)];
-      face(ghosts + n + g) = 2 * nodes[d][n] - nodes[d][std::max(n - g, 0)];
-    }
-    for (int i = 0; i < np; ++i) {
-      width(i) = face(i + 1) - face(i);
-      centre(i) = 0.5 * (face(i) + face(i + 1));
-    }
-    Kokkos::deep_copy(m.face[d], face);
-    Kokkos::deep_copy(m.centre[d], centre);
-    Kokkos::deep_copy(m.width[d], width);
-  }
-  return m;
-}
 
 IndexBox interior(const GridMetric& m) {
   IndexBox b;
@@ -213,7 +177,7 @@ MultigridPcg::MultigridPcg(const GridMetric& metric, const MultigridOptions& opt
     levels_.back().to_coarser = c;
     for (int d = 0; d < 3; ++d) nodes[d] = coarse[d];
     Level lev;
-    lev.metric = make_metric(nodes, metric.ng, l);
+    lev.metric = make_grid_metric(nodes, metric.ng, "mg::level" + std::to_string(l) + "_");
     lev.op.metric = lev.metric;
     lev.op.cells = interior(lev.metric);
     const std::string tag = "mg::level" + std::to_string(l);
@@ -241,11 +205,7 @@ std::array<int, 3> MultigridPcg::level_cells(int level) const {
 }
 
 void MultigridPcg::validate_cell_field(const char* where, const char* name, const CellField& v) const {
-  for (int d = 0; d < 3; ++d)
-    if (static_cast<int>(v.extent(d)) != extent_[d])
-      throw std::invalid_argument(std::string(where) + ": " + name + " has extents " + extents(v) +
-                                  ", expected the padded cell extents (" + std::to_string(extent_[0]) + ", " +
-                                  std::to_string(extent_[1]) + ", " + std::to_string(extent_[2]) + ")");
+  require_cell_extents(where, name, v, extent_);
 }
 
 void MultigridPcg::validate_operator(const char* where, const kernels::PoissonOperator& op) const {
@@ -265,7 +225,7 @@ void MultigridPcg::validate_operator(const char* where, const kernels::PoissonOp
       if (static_cast<int>(op.conductance[d].extent(e)) != want || static_cast<int>(op.beta[d].extent(e)) != want)
         throw std::invalid_argument(std::string(where) + ": op.conductance." + axis_name[d] + " or op.beta." +
                                     axis_name[d] + " is not a face field of the grid (extents " +
-                                    extents(op.conductance[d]) + "; was poisson_conductances called?)");
+                                    extents_string(op.conductance[d]) + "; was poisson_conductances called?)");
     }
   }
 }
@@ -363,13 +323,58 @@ void MultigridPcg::apply_preconditioner(const CellField& r, const CellField& z) 
   levels_[0].x = CellField();
 }
 
+namespace {
+
+// One V-cycle as M for the shared CG loop (solver/conjugate_gradient.hpp): z = M r is stored,
+// and in the all-Neumann case projected onto zero mean over the unknowns (M itself only drops
+// the coarsest level's null space, kernels/multigrid.hpp), the projection folded into the r.z
+// sums and the direction update rather than a pass of its own.
+class VcyclePreconditioner {
+ public:
+  VcyclePreconditioner(MultigridPcg& mg, const CellField& z, bool setup_every_solve)
+      : mg_(mg), z_(z), setup_every_solve_(setup_every_solve) {}
+
+  void setup(const CgSystem& s) {
+    if (setup_every_solve_) mg_.update(s.op);  // also forms s.inv_diag
+  }
+  // q takes the Jacobi-preconditioned copy of r, which this M does not use.
+  kernels::Sums<3> residual(const CgSystem& s) {
+    return kernels::cg_residual_jacobi(s.op, s.b, s.shift, s.x, s.inv_diag, s.r, s.q, s.space);
+  }
+  Real first_direction(const CgSystem& s) {
+    const Real rz = precondition(s);
+    direction(s, 0);
+    return rz;
+  }
+  Real update(const CgSystem& s, Real alpha) {
+    return kernels::cg_update(s.op.cells, alpha, s.p, s.q, s.x, s.r, s.space);
+  }
+  Real precondition(const CgSystem& s) {
+    mg_.apply_preconditioner(s.r, z_);
+    if (!s.singular) return kernels::dot(s.op.cells, s.r, z_, s.space);
+    const kernels::Sums<3> u = kernels::mg_cg_sums(s.op.cells, s.r, z_, s.inv_diag, s.space);
+    z_shift_ = s.unknowns > 0 ? u[1] / s.unknowns : 0;
+    return u[0] - z_shift_ * u[2];
+  }
+  void direction(const CgSystem& s, Real beta) {
+    if (s.singular)
+      kernels::mg_cg_direction(s.op.cells, beta, z_, z_shift_, s.inv_diag, s.p, s.space);
+    else
+      kernels::cg_direction(s.op.cells, beta, z_, s.p, s.space);
+  }
+
+ private:
+  MultigridPcg& mg_;
+  CellField z_;
+  bool setup_every_solve_;
+  Real z_shift_ = 0;  // the projection's shift of the last z, applied by direction()
+};
+
+}  // namespace
+
 PressureSolveStats MultigridPcg::solve(const kernels::PoissonOperator& op, const CellField& b, const CellField& x,
                                        double rel_tol, int max_iter) {
-  if (!(rel_tol >= 0) || !std::isfinite(rel_tol))
-    throw std::invalid_argument("MultigridPcg::solve: rel_tol = " + std::to_string(rel_tol) +
-                                " must be a finite number >= 0");
-  if (max_iter < 0)
-    throw std::invalid_argument("MultigridPcg::solve: max_iter = " + std::to_string(max_iter) + " must be >= 0");
+  check_cg_limits("MultigridPcg::solve", rel_tol, max_iter);
   validate_cell_field("MultigridPcg::solve", "b", b);
   validate_cell_field("MultigridPcg::solve", "x", x);
   validate_operator("MultigridPcg::solve", op);
@@ -377,112 +382,16 @@ PressureSolveStats MultigridPcg::solve(const kernels::PoissonOperator& op, const
     throw std::logic_error("MultigridPcg::solve: setup_every_solve is false and update(op) was never called");
 
   ProfilingRegion region("mg::solve");
-  const ExecSpace space;
-  space.fence();
-  const auto t0 = std::chrono::steady_clock::now();
-  if (options_.setup_every_solve) update(op);
-  const IndexBox cells = op.cells;
-  PressureSolveStats stats;
-  history_.clear();
-
-  Real shift = 0, unknowns = 0;
-  const bool singular = !op.any_dirichlet();
-  {
-    const kernels::Sums<2> s = kernels::unknowns_sum(cells, inv_diag_, b, space);
-    unknowns = s[1];
-    if (singular && s[1] > 0) shift = s[0] / s[1];
-    stats.rhs_mean_removed = shift;
-  }
-  // r = (b - shift) - A x on the unknowns; q_ takes the Jacobi-preconditioned copy (unused).
-  kernels::Sums<3> res = kernels::cg_residual_jacobi(op, b, shift, x, inv_diag_, r_, q_, space);
-  const Real bb = res[0];
-  Real rr = res[1];
-  if (singular) {
-    const Real removed2 = unknowns * shift * shift;  // ||b||^2 = ||b - mean||^2 + n mean^2
-    stats.rhs_removed_fraction = bb + removed2 > 0 ? std::sqrt(removed2 / (bb + removed2)) : 0.0;
-  }
-  if (bb == 0) {  // b = 0 on the unknowns: x = 0 is the solution
-    kernels::fill(cells, x, 0, space);
-    space.fence();
-    history_.push_back(0);
-    stats.converged = true;
-    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return stats;
-  }
-  history_.push_back(std::sqrt(rr / bb));
-
-  // z = M r, projected onto zero mean over the unknowns when A is singular; returns r.z and
-  // leaves the projection's shift of z in z_shift (applied by the direction update).
-  Real z_shift = 0;
-  auto precondition = [&]() -> Real {
-    apply_preconditioner(r_, z_);
-    if (!singular) return kernels::dot(cells, r_, z_, space);
-    const kernels::Sums<3> s = kernels::mg_cg_sums(cells, r_, z_, inv_diag_, space);
-    z_shift = unknowns > 0 ? s[1] / unknowns : 0;
-    return s[0] - z_shift * s[2];
-  };
-  auto direction = [&](Real beta) {
-    if (singular)
-      kernels::mg_cg_direction(cells, beta, z_, z_shift, inv_diag_, p_, space);
-    else
-      kernels::cg_direction(cells, beta, z_, p_, space);
-  };
-
-  const Real tol2 = rel_tol * rel_tol * bb;
-  bool converged = rr <= tol2;
-  bool residual_is_true = true;  // r_ holds b - A x, not the recursively updated residual
-  Real rz = 0;
-  if (!converged && max_iter > 0) {
-    rz = precondition();
-    direction(0);
-  }
-  int it = 0;
-  while (!converged && it < max_iter) {
-    const Real pq = kernels::poisson_apply_dot(op, p_, q_, space);
-    ++it;
-    if (!(pq > 0) || !(rz > 0)) break;  // p in the null space, M lost definiteness, or NaN
-    const Real alpha = rz / pq;
-    rr = kernels::cg_update(cells, alpha, p_, q_, x, r_, space);
-    residual_is_true = false;
-    history_.push_back(std::sqrt(rr / bb));
-    if (!std::isfinite(rr)) break;
-    if (rr <= tol2) {
-      // Confirm on the true residual; if the recursive one drifted below it, restart from it.
-      res = kernels::cg_residual_jacobi(op, b, shift, x, inv_diag_, r_, q_, space);
-      rr = res[1];
-      residual_is_true = true;
-      history_.back() = std::sqrt(rr / bb);
-      converged = rr <= tol2;
-      if (converged || it >= max_iter) break;
-      rz = precondition();
-      direction(0);
-      continue;
-    }
-    if (it >= max_iter) break;
-    const Real rz_new = precondition();
-    const Real beta = rz_new / rz;
-    rz = rz_new;
-    direction(beta);
-  }
-  if (!residual_is_true) {
-    res = kernels::cg_residual_jacobi(op, b, shift, x, inv_diag_, r_, q_, space);
-    rr = res[1];
-    converged = rr <= tol2;
-  }
-  // One entry per iteration after the initial one, the last the true residual (a breakdown
-  // before the update leaves one missing).
-  if (static_cast<int>(history_.size()) < it + 1)
-    history_.push_back(std::sqrt(rr / bb));
-  else
-    history_.back() = std::sqrt(rr / bb);
-  if (singular) kernels::remove_volume_mean(op, inv_diag_, x, space);
-  space.fence();
-
-  stats.iterations = it;
-  stats.relative_residual = std::sqrt(rr / bb);
-  stats.converged = converged;
-  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return stats;
+  CgSystem s;
+  s.op = op;
+  s.b = b;
+  s.x = x;
+  s.inv_diag = inv_diag_;
+  s.r = r_;
+  s.p = p_;
+  s.q = q_;
+  VcyclePreconditioner vcycle(*this, z_, options_.setup_every_solve);
+  return conjugate_gradient(s, vcycle, rel_tol, max_iter, &history_);
 }
 
 }  // namespace plunge::solver

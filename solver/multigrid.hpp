@@ -1,11 +1,12 @@
 // Multigrid-preconditioned conjugate gradients (MG-PCG) for the pressure correction of SIMPLE
 // (DESIGN.md 4.2, issue 5): A p' = b, the flux form of
 //   div((1/rho) grad p') = div(u*) / dt           (kernels/poisson.hpp: A, b, the correction)
-// to a tolerance on ||b - A p'||_2 / ||b||_2, as solver/pressure_solver.hpp's Jacobi-PCG does,
-// with the same treatment of the all-Neumann case (the mean of b over the unknowns removed and
-// reported, the solution's volume-weighted mean removed) and of cells with no open face (left
-// out). Why multigrid: at a 1000:1 density ratio Jacobi-PCG needs iterations that grow like the
-// number of cells per axis; one geometric V-cycle per CG iteration keeps them near constant
+// to a tolerance on ||b - A p'||_2 / ||b||_2 by the CG loop solver/pressure_solver.hpp's
+// Jacobi-PCG uses too (solver/conjugate_gradient.hpp), so with the same treatment of the
+// all-Neumann case (the mean of b over the unknowns removed and reported, the solution's
+// volume-weighted mean removed) and of cells with no open face (left out). Why multigrid: at a
+// 1000:1 density ratio Jacobi-PCG needs iterations that grow like the number of cells per axis;
+// one geometric V-cycle per CG iteration keeps them near constant
 // (docs/multigrid.md has the method, the choices and the measured iterations and speed-ups).
 //
 // The hierarchy: cells agglomerated by 2 per axis (an odd count leaves one single-cell

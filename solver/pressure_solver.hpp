@@ -1,7 +1,7 @@
 // Pressure correction of SIMPLE (DESIGN.md 4.2): solves A p' = b, the flux form of
 //   div((1/rho) grad p') = div(u*) / dt      (kernels/poisson.hpp: A, b, the velocity correction)
-// by Jacobi-preconditioned conjugate gradients (kernels/pressure_cg.hpp) to a tolerance on
-// ||b - A p'||_2 / ||b||_2.
+// by Jacobi-preconditioned conjugate gradients (the loop in solver/conjugate_gradient.hpp, shared
+// with MG-PCG; the fused kernels in kernels/pressure_cg.hpp) to a tolerance on ||b - A p'||_2 / ||b||_2.
 //
 // All-Neumann boxes (closed tanks): A is singular with the constants as null space, and A is
 // symmetric, so A p' = b has a solution only when b sums to zero. The solver removes the mean of b
