@@ -3,7 +3,7 @@
 // (semi-)definite, so CG minimises the A-norm of the error over the Krylov space; Jacobi
 // (1 / A_PP) is the baseline preconditioner: at a 1000:1 density ratio it removes the scale of
 // the coefficient jump, though not the growth of the iteration count with the grid (multigrid
-// does that, DESIGN.md 4.2).
+// does that, docs/architecture.md section 4).
 //
 // One Jacobi-PCG iteration is three passes, each fused so every array is touched once:
 //   pressure::apply_dot   q = A p, p.q                                  (poisson.hpp)

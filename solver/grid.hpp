@@ -1,4 +1,4 @@
-// Non-uniform tensor-product Cartesian grid (DESIGN.md section 4.1).
+// Non-uniform tensor-product Cartesian grid (docs/architecture.md section 2).
 //
 // Each axis is either uniform (a number of cells) or built from refined zones: inside a zone the
 // spacing is the zone's, outside it grows geometrically by at most the stretching ratio per cell,

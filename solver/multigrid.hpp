@@ -1,5 +1,5 @@
 // Multigrid-preconditioned conjugate gradients (MG-PCG) for the pressure correction of SIMPLE
-// (DESIGN.md 4.2, issue 5): A p' = b, the flux form of
+// (docs/architecture.md section 4, issue 5): A p' = b, the flux form of
 //   div((1/rho) grad p') = div(u*) / dt           (kernels/poisson.hpp: A, b, the correction)
 // to a tolerance on ||b - A p'||_2 / ||b||_2 by the CG loop solver/pressure_solver.hpp's
 // Jacobi-PCG uses too (solver/conjugate_gradient.hpp), so with the same treatment of the

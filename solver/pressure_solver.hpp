@@ -1,4 +1,4 @@
-// Pressure correction of SIMPLE (DESIGN.md 4.2): solves A p' = b, the flux form of
+// Pressure correction of SIMPLE (docs/architecture.md section 4): solves A p' = b, the flux form of
 //   div((1/rho) grad p') = div(u*) / dt      (kernels/poisson.hpp: A, b, the velocity correction)
 // by Jacobi-preconditioned conjugate gradients (the loop in solver/conjugate_gradient.hpp, shared
 // with MG-PCG; the fused kernels in kernels/pressure_cg.hpp) to a tolerance on ||b - A p'||_2 / ||b||_2.
