@@ -2,10 +2,11 @@
 // throughout; a 2D case (one cell in y) has its mass, forces and moments per metre of span.
 #pragma once
 
-#include "solver/grid.hpp"
+#include "solver/axis_spec.hpp"
 
 #include <array>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

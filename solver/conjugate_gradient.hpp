@@ -37,6 +37,11 @@ namespace plunge::solver {
 
 // What the CG loop and its preconditioner work on: op x = b - shift on the unknowns.
 struct CgSystem {
+  // The system and the solver's work fields (each of the operator's extents), referenced, not copied.
+  CgSystem(const kernels::PoissonOperator& op_, const CellField& b_, const CellField& x_, const CellField& inv_diag_,
+           const CellField& r_, const CellField& p_, const CellField& q_)
+      : op(op_), b(b_), x(x_), inv_diag(inv_diag_), r(r_), p(p_), q(q_) {}
+
   kernels::PoissonOperator op;
   CellField b, x;           // the right-hand side as given, the iterate (initial guess in)
   CellField inv_diag;       // 1 / A_PP on the unknowns, 0 elsewhere (Preconditioner::setup)

@@ -1,37 +1,15 @@
-// Non-uniform tensor-product Cartesian grid (docs/architecture.md section 2).
-//
-// Each axis is either uniform (a number of cells) or built from refined zones: inside a zone the
-// spacing is the zone's, outside it grows geometrically by at most the stretching ratio per cell,
-// up to an optional maximum spacing. The spacing law h(x) = min over zones of
-// (h_zone + ln(r) * distance to the zone) gives h_{i+1}/h_i = r when marched cell by cell; the
-// nodes are then placed at equal steps of s(x) = integral dx / h(x), with the cell count rounded
-// up, so every spacing is at most the requested one and every neighbour ratio at most r, while the
-// last node lands exactly on the domain end.
+// Non-uniform tensor-product Cartesian grid (docs/architecture.md section 2); its axes are built
+// by solver/axis_spec.hpp.
 #pragma once
 
 #include "kernels/grid_metric.hpp"
 #include "kernels/types.hpp"
+#include "solver/axis_spec.hpp"
 
 #include <string>
 #include <vector>
 
 namespace plunge::solver {
-
-struct RefinedZone {
-  double lo = 0, hi = 0;  // [m]
-  double spacing = 0;     // [m]
-};
-
-struct AxisSpec {
-  double lo = 0, hi = 1;  // domain extent [m]
-  int cells = 0;          // > 0: uniform with this many cells; 0: built from zones
-  std::vector<RefinedZone> zones;
-  double stretch_ratio = 1.1;  // largest ratio of neighbouring spacings outside zones
-  double max_spacing = 0;      // [m]; 0: no cap
-};
-
-// Nodes (faces) of one axis, from lo to hi inclusive. Throws std::invalid_argument on a bad spec.
-std::vector<double> build_axis_nodes(const AxisSpec& spec, const std::string& axis_name = "axis");
 
 // The GridMetric of the interior faces `nodes` (n + 1 per axis) with `ghosts` ghost layers each
 // side; ghost cells mirror the boundary cells, so a symmetry plane sees the same spacing each side.

@@ -382,14 +382,7 @@ PressureSolveStats MultigridPcg::solve(const kernels::PoissonOperator& op, const
     throw std::logic_error("MultigridPcg::solve: setup_every_solve is false and update(op) was never called");
 
   ProfilingRegion region("mg::solve");
-  CgSystem s;
-  s.op = op;
-  s.b = b;
-  s.x = x;
-  s.inv_diag = inv_diag_;
-  s.r = r_;
-  s.p = p_;
-  s.q = q_;
+  CgSystem s(op, b, x, inv_diag_, r_, p_, q_);
   VcyclePreconditioner vcycle(*this, z_, options_.setup_every_solve);
   return conjugate_gradient(s, vcycle, rel_tol, max_iter, &history_);
 }

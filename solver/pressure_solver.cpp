@@ -76,14 +76,7 @@ PressureSolveStats PressureSolver::solve(const kernels::PoissonOperator& op, con
   }
 
   ProfilingRegion region("pressure::solve");
-  CgSystem s;
-  s.op = op;
-  s.b = b;
-  s.x = x;
-  s.inv_diag = inv_diag_;
-  s.r = r_;
-  s.p = p_;
-  s.q = q_;
+  CgSystem s(op, b, x, inv_diag_, r_, p_, q_);
   JacobiPreconditioner jacobi;
   return conjugate_gradient(s, jacobi, rel_tol, max_iter);
 }

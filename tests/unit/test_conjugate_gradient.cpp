@@ -88,15 +88,8 @@ CellField random_rhs(const Grid& grid, unsigned seed, double mean) {
 }
 
 CgSystem make_system(const Grid& grid, const kernels::PoissonOperator& op, const CellField& b, const CellField& x) {
-  CgSystem s;
-  s.op = op;
-  s.b = b;
-  s.x = x;
-  s.inv_diag = grid.make_cell_field("test::inv_diag");
-  s.r = grid.make_cell_field("test::r");
-  s.p = grid.make_cell_field("test::p");
-  s.q = grid.make_cell_field("test::q");
-  return s;
+  return CgSystem(op, b, x, grid.make_cell_field("test::inv_diag"), grid.make_cell_field("test::r"),
+                  grid.make_cell_field("test::p"), grid.make_cell_field("test::q"));
 }
 
 // ||a - b||_2 / ||a||_2 over the interior, after removing each field's plain mean (the

@@ -1,0 +1,35 @@
+// One axis of the non-uniform tensor-product Cartesian grid (docs/architecture.md section 2).
+// Host-only, with no Kokkos header: the case reader (solver/case.hpp) holds these specs and is
+// compiled by the host compiler in a CUDA build.
+//
+// Each axis is either uniform (a number of cells) or built from refined zones: inside a zone the
+// spacing is the zone's, outside it grows geometrically by at most the stretching ratio per cell,
+// up to an optional maximum spacing. The spacing law h(x) = min over zones of
+// (h_zone + ln(r) * distance to the zone) gives h_{i+1}/h_i = r when marched cell by cell; the
+// nodes are then placed at equal steps of s(x) = integral dx / h(x), with the cell count rounded
+// up, so every spacing is at most the requested one and every neighbour ratio at most r, while the
+// last node lands exactly on the domain end.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace plunge::solver {
+
+struct RefinedZone {
+  double lo = 0, hi = 0;  // [m]
+  double spacing = 0;     // [m]
+};
+
+struct AxisSpec {
+  double lo = 0, hi = 1;  // domain extent [m]
+  int cells = 0;          // > 0: uniform with this many cells; 0: built from zones
+  std::vector<RefinedZone> zones;
+  double stretch_ratio = 1.1;  // largest ratio of neighbouring spacings outside zones
+  double max_spacing = 0;      // [m]; 0: no cap
+};
+
+// Nodes (faces) of one axis, from lo to hi inclusive. Throws std::invalid_argument on a bad spec.
+std::vector<double> build_axis_nodes(const AxisSpec& spec, const std::string& axis_name = "axis");
+
+}  // namespace plunge::solver
