@@ -130,6 +130,16 @@ class RigidBody {
   // Accepts the trial: state() becomes it. Throws std::logic_error without a trial.
   void commit();
 
+  // The fluid's response to the step's mean accelerations, for the coupled update (rows: the
+  // end-of-step force, inertial, and moment, body axes; columns: dv/dt, inertial, and dw/dt, body
+  // axes): dF1 = -response d(dv/dt, dw/dt). With it, and no `added_mass` set, the update solves
+  // (M_rigid + S) a = F + M g + S a|previous iterate with S = response / 2 (the trapezoidal and
+  // midpoint rules weigh F1 by 1/2): the same fixed point, and an error factor that vanishes for
+  // the linear part of the response, whatever the ratio of added to rigid mass (docs/bodies.md).
+  // Only the rows and columns of free degrees of freedom matter. A zero matrix is the plain update.
+  void set_fluid_response(const Eigen::Matrix<double, 6, 6>& response);
+  const Eigen::Matrix<double, 6, 6>& fluid_response() const { return response_; }
+
   // Fixed-point iterations of the last rotation update.
   int rotation_iterations() const { return rotation_iterations_; }
   // Position of the body origin (the geometry's origin) for a state.
@@ -140,6 +150,12 @@ class RigidBody {
 
  private:
   void advance(const Eigen::Vector3d& force1, const Eigen::Vector3d& moment1, double dt);
+  // The plain update (with the per-axis `added_mass` relaxation): v1, x1 and w1 of `s1`.
+  void advance_diagonal(const RigidBodyState& s0, const Eigen::Vector3d& force1, const Eigen::Vector3d& moment1,
+                        double dt, RigidBodyState& s1);
+  // The coupled update of set_fluid_response: v1 and w1 of `s1` from the mean loads.
+  void advance_coupled(const RigidBodyState& s0, const Eigen::Vector3d& force1, const Eigen::Vector3d& moment1,
+                       double dt, RigidBodyState& s1);
   Eigen::Vector3d translational_acceleration(const Eigen::Vector3d& force) const;
   Eigen::Vector3d angular_acceleration(const Eigen::Vector3d& angular_velocity, const Eigen::Vector3d& moment) const;
 
@@ -149,6 +165,8 @@ class RigidBody {
   Eigen::Vector3d previous_dvdt_ = Eigen::Vector3d::Zero();  // the last iterate's (v1 - v0) / dt
   Eigen::Vector3d previous_dwdt_ = Eigen::Vector3d::Zero();  // the last iterate's (w1 - w0) / dt
   int rotation_iterations_ = 0;
+  Eigen::Matrix<double, 6, 6> response_ = Eigen::Matrix<double, 6, 6>::Zero();
+  bool coupled_ = false;  // a non-zero response over the free DOFs, and no added_mass override
   std::vector<std::string> warnings_;
 };
 

@@ -155,6 +155,37 @@ double BodyMotion::correct(const kernels::BodyLoads& loads, double dt) {
 
 void BodyMotion::commit() { body_->commit(); }
 
+std::array<bool, 6> BodyMotion::response_motions(bool is_2d) const {
+  std::array<bool, 6> motions{};
+  const bodies::RigidBodySettings& s = body_->settings();
+  if (s.mode != bodies::MotionMode::free) return motions;
+  for (double m : s.added_mass)
+    if (m > 0) return motions;  // the case's added_mass overrides the computed response
+  // Free translations are along inertial axes, free rotations about body axes: a grid axis is
+  // needed when one of them has a component along it.
+  const Eigen::Matrix3d q = body_->grid_pose(body_->trial()).rotation.toRotationMatrix();  // grid -> inertial
+  const Eigen::Matrix3d r0 = attitude0_.toRotationMatrix();                              // body -> grid
+  for (int a = 0; a < 3; ++a)
+    for (int d = 0; d < 3; ++d) {
+      if (s.free_dofs[bodies::surge + d] && std::abs(q(d, a)) > 1e-12) motions[a] = true;
+      if (s.free_dofs[bodies::roll + d] && std::abs(r0(a, d)) > 1e-12) motions[3 + a] = true;
+    }
+  // A 2D grid has one cell in y: no motion along y, no rotation about x or z.
+  if (is_2d) motions[1] = motions[3] = motions[5] = false;
+  return motions;
+}
+
+void BodyMotion::set_fluid_response(const double response[6][6]) {
+  // Grid axes -> the integrator's: forces and translations inertial (the grid's end-of-step
+  // rotation), moments and rotations in body axes (R0^T); K_int = T K_grid T^T, per metre of span in 2D.
+  Eigen::Matrix<double, 6, 6> t = Eigen::Matrix<double, 6, 6>::Zero(), k;
+  t.topLeftCorner<3, 3>() = body_->grid_pose(body_->trial()).rotation.toRotationMatrix();
+  t.bottomRightCorner<3, 3>() = attitude0_.toRotationMatrix().transpose();
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) k(r, c) = response[r][c] / span_;
+  body_->set_fluid_response(t * k * t.transpose());
+}
+
 Frame BodyMotion::frame(bool trial) const {
   const bodies::RigidBodyState& s = state(trial);
   const bodies::FramePose p = body_->grid_pose(s);

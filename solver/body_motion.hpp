@@ -33,6 +33,8 @@ class BodyMotion : public BodyCoupling {
   void gravity(bool trial, Real g[3]) const override;
   void pose(bool trial, double rotation[3][3], double position[3]) const override;
   const Real* centre_of_mass() const override { return com_grid_; }
+  std::array<bool, 6> response_motions(bool is_2d) const override;
+  void set_fluid_response(const double response[6][6]) override;
 
   // The grid's pose for the output (committed state).
   Pose grid_pose() const;

@@ -186,7 +186,9 @@ StepStats FlowSolver::step(double dt, double dt_previous, bool first) {
   advance_interface(dt, st);
   update_mixture_properties();
   const kernels::PoissonOperator op = assemble_pressure_operator(st);
-  simple_loop(dt, BdfCoefficients::for_step(dt, dt_previous, first), op, frame, st);
+  const BdfCoefficients bdf = BdfCoefficients::for_step(dt, dt_previous, first);
+  if (coupling_) update_fluid_response(bdf, op, st);
+  simple_loop(dt, bdf, op, frame, st);
   update_turbulence(dt);
   finish_step(dt, frame, st);
   return st;
@@ -234,6 +236,53 @@ kernels::PoissonOperator FlowSolver::assemble_pressure_operator(StepStats& st) {
     st.pressure_seconds += multigrid_->last_setup_seconds();
   }
   return op;
+}
+
+void FlowSolver::update_fluid_response(const BdfCoefficients& bdf, const kernels::PoissonOperator& op,
+                                       StepStats& st) {
+  const std::array<bool, 6> motions = coupling_->response_motions(grid_.is_2d());
+  double response[6][6] = {};
+  bool any = false;
+  for (bool m : motions) any = any || m;
+  if (!any) return;
+  ProfilingRegion region("plunge::fluid_response");
+  const SolverControl& sc = case_.solver;
+  const Real* com = coupling_->centre_of_mass();
+  for (int j = 0; j < 6; ++j) {
+    if (!motions[j]) continue;
+    // Unit velocity along grid axis j, or unit rate about axis j - 3 through the centre of mass
+    // (v(r) = e x (r - r_c): the frame velocity -e x r_c).
+    Frame unit;
+    if (j < 3) {
+      unit.velocity[j] = 1;
+    } else {
+      const int a = j - 3, b = (a + 1) % 3, c = (a + 2) % 3;
+      unit.angular_velocity[a] = 1;
+      unit.velocity[b] = com[c];   // -(e_a x r_c)_b = r_c[c]
+      unit.velocity[c] = -com[b];  // -(e_a x r_c)_c = -r_c[b]
+    }
+    CellField& phi = response_potential_[j];
+    if (!phi.data()) phi = grid_.make_cell_field("flow::response_potential");
+    Kokkos::deep_copy(work_.rhs, 0.0);
+    kernels::add_embedded_surface_flux(body_.count, body_.cells, body_.area_vector, body_.centroid, unit, 1.0,
+                                       work_.rhs);
+    const PressureSolveStats ps =
+        multigrid_ ? multigrid_->solve(op, work_.rhs, phi, sc.pressure_tolerance, sc.pressure_max_iterations)
+                   : pressure_.solve(op, work_.rhs, phi, sc.pressure_tolerance, sc.pressure_max_iterations);
+    st.response_solves += 1;
+    st.response_iterations += ps.iterations;
+    st.pressure_seconds += ps.seconds;
+    // The impulse the fluid gives the body for a unit velocity change is the loads of phi, so the
+    // added mass's column j is -loads(phi); the end-of-step loads answer the step's mean
+    // acceleration a with p' = (c0 / dt) phi(dt a).
+    const kernels::BodyLoads l =
+        kernels::pressure_loads(body_.count, body_.cells, body_.area_vector, body_.centroid, phi, com);
+    for (int a = 0; a < 3; ++a) {
+      response[a][j] = -bdf.c0 * l.force[a];
+      response[3 + a][j] = -bdf.c0 * l.moment[a];
+    }
+  }
+  coupling_->set_fluid_response(response);
 }
 
 bool FlowSolver::prepare_outlets() {

@@ -43,6 +43,12 @@ class BodyCoupling {
   virtual void gravity(bool trial, Real g[3]) const = 0;  // gravity in grid axes
   virtual void pose(bool trial, double rotation[3][3], double position[3]) const = 0;  // grid -> inertial
   virtual const Real* centre_of_mass() const = 0;         // grid coordinates (fixed)
+  // The fluid's response to the body's accelerations (FlowSolver::update_fluid_response), in grid
+  // axes about the centre of mass: which unit motions it needs (0..2: translation along grid x, y,
+  // z; 3..5: rotation about them), and the response itself, rows (F, M), columns those motions:
+  // dF1 = -response d(a), for the end-of-step loads against the step's mean accelerations.
+  virtual std::array<bool, 6> response_motions(bool is_2d) const = 0;
+  virtual void set_fluid_response(const double response[6][6]) = 0;
 };
 
 // The body's embedded surface, for loads and the volume balance of the cut cells.
@@ -68,6 +74,8 @@ struct StepStats {
   kernels::BodyLoads loads;        // fluid loads on the body at the end of the step (grid axes)
   kernels::BodyLoads viscous_loads;  // their viscous part
   double body_residual = 0;        // relative change of the body's acceleration, last outer iteration
+  int response_solves = 0;         // Poisson solves for the fluid response (update_fluid_response)
+  int response_iterations = 0;     // their CG iterations
 };
 
 // Variable-step BDF2 coefficients of the time derivative (c0 u^{n+1} + c1 u^n + c2 u^{n-1}) / dt;
@@ -135,6 +143,12 @@ class FlowSolver {
   void update_mixture_properties();
   // The pressure operator for this step's density, and the multigrid hierarchy's update.
   kernels::PoissonOperator assemble_pressure_operator(StepStats& st);
+  // The fluid's response to the body's accelerations, for a coupling that needs no tuning: for
+  // each unit motion of the body (coupling_->response_motions) the potential phi of
+  // A phi = its surface flux (the pressure impulse of a unit velocity change, this step's
+  // density and outlets), and the loads of phi: -(added mass) columns. The response of the
+  // end-of-step loads to the step's mean acceleration is c0 times the added mass (docs/bodies.md).
+  void update_fluid_response(const BdfCoefficients& bdf, const kernels::PoissonOperator& op, StepStats& st);
   // 4. The SIMPLE outer loop: each iteration a momentum predictor, a pressure correction and the
   //    body's update, until the outer residuals fall below outer_tolerance. `frame` is the
   //    end-of-step mesh motion, updated with the body's.
@@ -181,6 +195,7 @@ class FlowSolver {
   CellField vof_fraction_;  // the cells' fluid fraction as the VOF step sees it
   BodyCoupling* coupling_ = nullptr;
   PressureSolveStats initial_projection_;
+  std::array<CellField, 6> response_potential_;  // phi per unit motion, the next step's first guess
   Frame continuity_frame_;  // the mesh motion of the last pressure correction's body-surface flux
 };
 

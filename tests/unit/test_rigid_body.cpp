@@ -310,3 +310,60 @@ TEST(RigidBody, HalfModelTakesHalfTheMassAndInertia) {
   full.centre_of_mass.y() = 0.1;
   EXPECT_THROW(half_model(full), std::invalid_argument);
 }
+
+TEST(RigidBody, FluidResponseCouplesSurgeHeavePitchAtRatio100) {
+  // A body of 1 kg and 0.01 kg m^2 free in surge, heave and pitch, in a fluid whose end-of-step
+  // loads answer the step's mean accelerations a = (dv/dt, dw/dt) through a full added-mass
+  // matrix K (ratios 100, 60 and 45 to the body's own, with surge-heave, surge-pitch and
+  // heave-pitch cross terms): (F1, M1) = -K a. The coupled fixed point of the trapezoidal and
+  // midpoint rules with F0 = 0 solves (M_rigid + K / 2) a = M g. The plain update multiplies
+  // the error by about -K / (2 M) per iteration and diverges; with the response given
+  // (set_fluid_response), the error factor of the linear response is zero: one correction.
+  const double dt = 1e-3;
+  Eigen::Matrix<double, 6, 6> k = Eigen::Matrix<double, 6, 6>::Zero();
+  k(surge, surge) = 60;
+  k(heave, heave) = 100;
+  k(pitch, pitch) = 0.45;
+  k(surge, heave) = k(heave, surge) = 20;
+  k(surge, pitch) = k(pitch, surge) = 1.5;
+  k(heave, pitch) = k(pitch, heave) = -2.0;
+  RigidBodySettings s = free_body(1, {0.01, 0.01, 0.01});
+  s.gravity = Eigen::Vector3d(0, 0, -9.81);
+  s.free_dofs = DofMask::from_names({"surge", "heave", "pitch"});
+  auto run = [&](bool coupled, int iterations) {
+    RigidBody body(s, RigidBodyState{});
+    if (coupled) body.set_fluid_response(k);
+    body.predict(dt);
+    for (int it = 0; it < iterations; ++it) {
+      Eigen::Matrix<double, 6, 1> a;
+      a << (body.trial().velocity - body.state().velocity) / dt,
+          (body.trial().angular_velocity - body.state().angular_velocity) / dt;
+      const Eigen::Matrix<double, 6, 1> load = -k * a;
+      body.correct(load.head<3>(), load.tail<3>(), dt);
+    }
+    Eigen::Vector3d out((body.trial().velocity.x() - body.state().velocity.x()) / dt,
+                        (body.trial().velocity.z() - body.state().velocity.z()) / dt,
+                        (body.trial().angular_velocity.y() - body.state().angular_velocity.y()) / dt);
+    return out;
+  };
+  // The exact answer on the free DOFs (surge, heave, pitch).
+  const int f[3] = {surge, heave, pitch};
+  Eigen::Matrix3d a;
+  const double rigid[6] = {1, 1, 1, 0.01, 0.01, 0.01};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a(r, c) = 0.5 * k(f[r], f[c]) + (r == c ? rigid[f[r]] : 0.0);
+  const Eigen::Vector3d exact = a.partialPivLu().solve(Eigen::Vector3d(0, -9.81, 0));
+  const double start = (Eigen::Vector3d(0, -9.81, 0) - exact).norm();  // the predictor's error
+  EXPECT_GT((run(false, 4) - exact).norm(), 1e3 * start);              // diverges
+  EXPECT_LT((run(true, 1) - exact).norm(), 1e-10 * start);             // one correction
+  EXPECT_LT((run(true, 5) - exact).norm(), 1e-10 * start);             // and stays there
+  // A zero response is the plain update, bit for bit; an added_mass override wins over it.
+  RigidBody plain(s, RigidBodyState{}), zero(s, RigidBodyState{});
+  zero.set_fluid_response(Eigen::Matrix<double, 6, 6>::Zero());
+  plain.predict(dt);
+  zero.predict(dt);
+  plain.correct({1, 0, -3}, {0, 0.2, 0}, dt);
+  zero.correct({1, 0, -3}, {0, 0.2, 0}, dt);
+  EXPECT_EQ(plain.trial().velocity, zero.trial().velocity);
+  EXPECT_EQ(plain.trial().angular_velocity, zero.trial().angular_velocity);
+}
