@@ -206,6 +206,18 @@ Primitive make_cylinder_y(double radius, double half_span) {
   return p;
 }
 
+Primitive make_elliptic_cylinder_y(double semi_axis_x, double semi_axis_z, double half_span) {
+  require_positive("make_elliptic_cylinder_y", "semi_axis_x", semi_axis_x);
+  require_positive("make_elliptic_cylinder_y", "semi_axis_z", semi_axis_z);
+  require_non_negative("make_elliptic_cylinder_y", "half_span", half_span);
+  Primitive p;
+  p.kind = PrimitiveKind::elliptic_cylinder_y;
+  p.half_extent[0] = semi_axis_x;
+  p.half_extent[2] = semi_axis_z;
+  p.half_span = half_span;
+  return p;
+}
+
 Primitive placed(Primitive p, const RigidTransform& t) {
   p.placement = p.placement.then(t);
   return p;

@@ -49,7 +49,7 @@ struct RigidTransform {
   RigidTransform then(const RigidTransform& outer) const;
 };
 
-enum class PrimitiveKind : int { convex_prism = 0, box = 1, sphere = 2, cylinder_y = 3 };
+enum class PrimitiveKind : int { convex_prism = 0, box = 1, sphere = 2, cylinder_y = 3, elliptic_cylinder_y = 4 };
 
 constexpr int max_polygon_vertices = 8;
 
@@ -57,7 +57,8 @@ constexpr int max_polygon_vertices = 8;
 //  convex_prism: convex polygon in (x, z), counter-clockwise, extruded along y over |y| <= half_span
 //                (half_span = 0: unbounded, the 2D bodies);
 //  box:          |x| <= half_extent[0], ...;  sphere: |p| <= radius;
-//  cylinder_y:   x^2 + z^2 <= radius^2, |y| <= half_span (0: unbounded).
+//  cylinder_y:   x^2 + z^2 <= radius^2, |y| <= half_span (0: unbounded);
+//  elliptic_cylinder_y: (x / half_extent[0])^2 + (z / half_extent[2])^2 <= 1, |y| <= half_span.
 struct Primitive {
   PrimitiveKind kind = PrimitiveKind::box;
   RigidTransform placement;
@@ -91,6 +92,17 @@ KOKKOS_INLINE_FUNCTION Real polygon_sdf(const Primitive& p, Real x, Real z) {
   return inside ? -d : d;
 }
 
+// Signed distance to the ellipse (x / a)^2 + (z / b)^2 = 1, to first order in the distance:
+// k0 (k0 - 1) / k1 with k0 = |(x / a, z / b)|, k1 = |(x / a^2, z / b^2)|, which is f / |grad f| of
+// f = k0^2 - 1 scaled by k0 (exact on the ellipse, the right sign everywhere, and the distance to
+// first order near it: what the cut cells use). Exact for a circle.
+KOKKOS_INLINE_FUNCTION Real ellipse_sdf(Real a, Real b, Real x, Real z) {
+  const Real k0 = kmath::sqrt((x / a) * (x / a) + (z / b) * (z / b));
+  const Real k1 = kmath::sqrt((x / (a * a)) * (x / (a * a)) + (z / (b * b)) * (z / (b * b)));
+  if (!(k1 > 0)) return -kmath::fmin(a, b);  // the centre
+  return k0 * (k0 - 1) / k1;
+}
+
 // Exact distance of the extrusion of a 2D shape with section distance d2 over |y| <= half_span.
 KOKKOS_INLINE_FUNCTION Real extrude_y(Real d2, Real y, Real half_span) {
   if (!(half_span > 0)) return d2;
@@ -120,6 +132,8 @@ KOKKOS_INLINE_FUNCTION Real primitive_sdf(const Primitive& p, const Real body_po
       return kmath::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]) - p.radius;
     case PrimitiveKind::cylinder_y:
       return extrude_y(kmath::sqrt(q[0] * q[0] + q[2] * q[2]) - p.radius, q[1], p.half_span);
+    case PrimitiveKind::elliptic_cylinder_y:
+      return extrude_y(ellipse_sdf(p.half_extent[0], p.half_extent[2], q[0], q[2]), q[1], p.half_span);
   }
   return Real(1e300);
 }
@@ -179,6 +193,8 @@ AsymmetricWedgeDimensions asymmetric_wedge_dimensions(double beta_left_deg, doub
 Primitive make_box(double half_x, double half_y, double half_z);
 Primitive make_sphere(double radius);
 Primitive make_cylinder_y(double radius, double half_span = 0);
+// Semi-axis a along x, b along z; half_span 0: unbounded along y.
+Primitive make_elliptic_cylinder_y(double semi_axis_x, double semi_axis_z, double half_span = 0);
 
 // The primitive moved by `t` (applied after its current placement).
 Primitive placed(Primitive p, const RigidTransform& t);

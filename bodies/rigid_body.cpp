@@ -1,6 +1,8 @@
-// The 6-DOF integrator of rigid_body.hpp: trapezoidal translation (eq 11), implicit-midpoint
-// rotation in the body frame (eq 12) with the exact quaternion exponential.
+// The 6-DOF integrator of rigid_body.hpp: eqs (11) and (12) with the flow's BDF2 time derivative,
+// the body's own added-mass matrix, the trapezoidal position and the exact quaternion exponential.
 #include "bodies/rigid_body.hpp"
+
+#include "kernels/bdf.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -177,6 +179,10 @@ void RigidBody::correct(const Eigen::Vector3d& force_inertial, const Eigen::Vect
 
 void RigidBody::commit() {
   if (!has_trial_) throw std::logic_error(settings_.name + ": commit() without predict() or correct()");
+  history_.velocity = state_.velocity;
+  history_.angular_velocity = state_.angular_velocity;
+  history_.dt = trial_.time - state_.time;
+  history_.steps += 1;
   state_ = trial_;
   has_trial_ = false;
 }
@@ -212,117 +218,48 @@ void RigidBody::advance(const Eigen::Vector3d& force1, const Eigen::Vector3d& mo
     return;
   }
 
-  if (coupled_) {
-    advance_coupled(s0, force1, moment1, dt, s1);
-  } else {
-    advance_diagonal(s0, force1, moment1, dt, s1);
-  }
-  const Eigen::Vector3d w0 = s0.angular_velocity;
-  const Eigen::Vector3d w1 = s1.angular_velocity;
-  const Eigen::Vector3d theta = 0.5 * dt * (w0 + w1);
-  // A body that does not turn keeps its attitude bit for bit.
-  if (!theta.isZero(0)) s1.attitude = (s0.attitude * rotation_exp(theta)).normalized();
-
-  s1.acceleration = translational_acceleration(force1);
-  s1.angular_acceleration = angular_acceleration(w1, moment1);
-  previous_dvdt_ = (s1.velocity - s0.velocity) / dt;
-  previous_dwdt_ = (s1.angular_velocity - s0.angular_velocity) / dt;
-  trial_ = s1;
-  has_trial_ = true;
-}
-
-// The plain update, with the optional added-mass relaxation per axis (`added_mass`).
-void RigidBody::advance_diagonal(const RigidBodyState& s0, const Eigen::Vector3d& force1,
-                                 const Eigen::Vector3d& moment1, double dt, RigidBodyState& s1) {
-  const RigidBodySettings& s = settings_;
-  // Translation, eq (11): trapezoidal rule with the added-mass relaxation per axis.
-  for (int d = 0; d < 3; ++d) {
-    if (s.free_dofs[surge + d]) {
-      const double ma = s.added_mass[d];
-      const double total = 0.5 * (s0.force[d] + force1[d]) + s.mass * s.gravity[d];
-      const double dvdt = (total + ma * previous_dvdt_[d]) / (s.mass + ma);
-      s1.velocity[d] = s0.velocity[d] + dt * dvdt;
-    }
-    s1.position[d] = s0.position[d] + 0.5 * dt * (s0.velocity[d] + s1.velocity[d]);
-  }
-
-  // Rotation, eq (12): implicit midpoint rule, fixed-point iteration on w1.
-  const Eigen::Vector3d& L = s.inertia;
-  const Eigen::Vector3d w0 = s0.angular_velocity;
-  const Eigen::Vector3d m_mid = 0.5 * (s0.moment + moment1);
-  Eigen::Vector3d w1 = w0;
-  for (int d = 0; d < 3; ++d)
-    if (s.free_dofs[roll + d]) w1[d] = w0[d] + dt * previous_dwdt_[d];
-  if (s.free_dofs.any_rotation()) {
-    bool converged = false;
-    for (int it = 1; it <= s.max_rotation_iterations; ++it) {
-      const Eigen::Vector3d wm = 0.5 * (w0 + w1);
-      const Eigen::Vector3d gyro = wm.cross(L.cwiseProduct(wm));
-      Eigen::Vector3d next = w0;
-      for (int d = 0; d < 3; ++d)
-        if (s.free_dofs[roll + d]) {
-          const double ia = s.added_mass[3 + d];
-          next[d] = w0[d] + (dt * (m_mid[d] - gyro[d]) + ia * dt * previous_dwdt_[d]) / (L[d] + ia);
-        }
-      const double change = (next - w1).lpNorm<Eigen::Infinity>();
-      const double scale = std::max({next.lpNorm<Eigen::Infinity>(), w0.lpNorm<Eigen::Infinity>(), 1e-300});
-      w1 = next;
-      rotation_iterations_ = it;
-      if (change <= s.rotation_tolerance * scale) {
-        converged = true;
-        break;
-      }
-    }
-    if (!converged)
-      throw std::runtime_error(s.name + ": the rotation update did not converge in " +
-                               std::to_string(s.max_rotation_iterations) + " iterations at t = " + num(s1.time) +
-                               " (dt |w| = " + num(dt * w1.norm()) + "; reduce dt)");
-  }
-  s1.angular_velocity = w1;
-}
-
-void RigidBody::advance_coupled(const RigidBodyState& s0, const Eigen::Vector3d& force1,
-                                const Eigen::Vector3d& moment1, double dt, RigidBodyState& s1) {
-  const RigidBodySettings& s = settings_;
-  // Unknowns a = (dv/dt inertial, dw/dt body), the step's mean accelerations, of the free DOFs:
-  // (M_rigid + S) a = (F0 + F1) / 2 + M g  |  (M0 + M1) / 2 - w_m x L w_m   + S a_previous,
-  // the gyroscopic term by fixed-point iteration on w1 as in the plain update.
+  const kernels::BdfCoefficients bdf = kernels::BdfCoefficients::for_step(dt, history_.dt, history_.steps == 0);
+  // Unknowns a = (dv/dt inertial, dw/dt body axes) at t + dt, the BDF2 derivatives of the free
+  // degrees of freedom: (M_rigid + S) a = F1 + M g | M1 - w1 x L w1, + S a|previous iterate, with
+  // S the added-mass matrix (fluid_response, or the `added_mass` override), w1 by fixed-point
+  // iteration on the gyroscopic term.
   int free[6], n = 0;
   for (int d = 0; d < 6; ++d)
     if (s.free_dofs[d]) free[n++] = d;
+  const Eigen::Matrix<double, 6, 6> added = added_mass_matrix();
   Eigen::Matrix<double, 6, 1> rigid, previous;
   rigid << s.mass, s.mass, s.mass, s.inertia[0], s.inertia[1], s.inertia[2];
   previous << previous_dvdt_, previous_dwdt_;
-  const Eigen::Matrix<double, 6, 6> stiff = 0.5 * response_;
-  const Eigen::Matrix<double, 6, 1> carried = stiff * previous;
+  const Eigen::Matrix<double, 6, 1> carried = added * previous;
   Eigen::MatrixXd a(n, n);
   for (int r = 0; r < n; ++r)
-    for (int c = 0; c < n; ++c) a(r, c) = stiff(free[r], free[c]) + (r == c ? rigid[free[r]] : 0.0);
+    for (int c = 0; c < n; ++c) a(r, c) = added(free[r], free[c]) + (r == c ? rigid[free[r]] : 0.0);
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(a);
-  const Eigen::Vector3d f_mid = 0.5 * (s0.force + force1) + s.mass * s.gravity;
-  const Eigen::Vector3d m_mid = 0.5 * (s0.moment + moment1);
+  const Eigen::Vector3d f1 = force1 + s.mass * s.gravity;
   const Eigen::Vector3d& L = s.inertia;
+  // v1 from the derivative a: (c0 v1 + c1 v0 + c2 v_-1) / dt = a.
+  auto from_derivative = [&](double deriv, double v0, double vm1) { return (dt * deriv - bdf.c1 * v0 - bdf.c2 * vm1) / bdf.c0; };
   const Eigen::Vector3d w0 = s0.angular_velocity;
   Eigen::Vector3d w1 = w0;
   for (int d = 0; d < 3; ++d)
-    if (s.free_dofs[roll + d]) w1[d] = w0[d] + dt * previous_dwdt_[d];
+    if (s.free_dofs[roll + d])
+      w1[d] = from_derivative(previous_dwdt_[d], w0[d], history_.angular_velocity[d]);
   Eigen::VectorXd rhs(n), x(n);
   const bool rotates = s.free_dofs.any_rotation();
   for (int it = 1;; ++it) {
-    const Eigen::Vector3d wm = 0.5 * (w0 + w1);
-    const Eigen::Vector3d gyro = rotates ? Eigen::Vector3d(wm.cross(L.cwiseProduct(wm))) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d gyro = rotates ? Eigen::Vector3d(w1.cross(L.cwiseProduct(w1))) : Eigen::Vector3d::Zero();
     for (int r = 0; r < n; ++r) {
       const int d = free[r];
-      rhs[r] = (d < 3 ? f_mid[d] : m_mid[d - 3] - gyro[d - 3]) + carried[d];
+      rhs[r] = (d < 3 ? f1[d] : moment1[d - 3] - gyro[d - 3]) + carried[d];
     }
     x = lu.solve(rhs);
+    if (!rotates) break;
     Eigen::Vector3d next = w0;
     for (int r = 0; r < n; ++r)
-      if (free[r] >= 3) next[free[r] - 3] = w0[free[r] - 3] + dt * x[r];
+      if (free[r] >= 3) next[free[r] - 3] = from_derivative(x[r], w0[free[r] - 3], history_.angular_velocity[free[r] - 3]);
     const double change = (next - w1).lpNorm<Eigen::Infinity>();
     const double scale = std::max({next.lpNorm<Eigen::Infinity>(), w0.lpNorm<Eigen::Infinity>(), 1e-300});
     w1 = next;
-    if (!rotates) break;
     rotation_iterations_ = it;
     if (change <= s.rotation_tolerance * scale) break;
     if (it == s.max_rotation_iterations)
@@ -330,22 +267,41 @@ void RigidBody::advance_coupled(const RigidBodyState& s0, const Eigen::Vector3d&
                                std::to_string(s.max_rotation_iterations) + " iterations at t = " + num(s1.time) +
                                " (dt |w| = " + num(dt * w1.norm()) + "; reduce dt)");
   }
-  for (int r = 0; r < n; ++r)
-    if (free[r] < 3) s1.velocity[free[r]] = s0.velocity[free[r]] + dt * x[r];
+  for (int r = 0; r < n; ++r) {
+    const int d = free[r];
+    if (d < 3) {
+      s1.velocity[d] = from_derivative(x[r], s0.velocity[d], history_.velocity[d]);
+      previous_dvdt_[d] = x[r];
+    } else {
+      previous_dwdt_[d - 3] = x[r];
+    }
+  }
+  // Position and attitude by the trapezoidal rule on the velocities; a body that does not turn
+  // keeps its attitude bit for bit.
   for (int d = 0; d < 3; ++d) s1.position[d] = s0.position[d] + 0.5 * dt * (s0.velocity[d] + s1.velocity[d]);
   s1.angular_velocity = w1;
+  const Eigen::Vector3d theta = 0.5 * dt * (w0 + w1);
+  if (!theta.isZero(0)) s1.attitude = (s0.attitude * rotation_exp(theta)).normalized();
+
+  s1.acceleration = translational_acceleration(force1);
+  s1.angular_acceleration = angular_acceleration(w1, moment1);
+  trial_ = s1;
+  has_trial_ = true;
+}
+
+Eigen::Matrix<double, 6, 6> RigidBody::added_mass_matrix() const {
+  bool override = false;
+  for (double m : settings_.added_mass) override = override || m > 0;
+  if (!override) return response_;
+  Eigen::Matrix<double, 6, 6> m = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int d = 0; d < 6; ++d) m(d, d) = settings_.added_mass[d];
+  return m;
 }
 
 void RigidBody::set_fluid_response(const Eigen::Matrix<double, 6, 6>& response) {
   if (!response.allFinite()) throw std::runtime_error(settings_.name + ": non-finite fluid response matrix");
   response_ = response;
-  bool any = false, override = false;
-  for (int d = 0; d < 6; ++d) override = override || settings_.added_mass[d] > 0;
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c < 6; ++c) any = any || (settings_.free_dofs[r] && settings_.free_dofs[c] && response(r, c) != 0);
-  coupled_ = any && !override && settings_.mode == MotionMode::free;
 }
-
 
 Eigen::Vector3d RigidBody::origin_position(const RigidBodyState& s) const {
   return s.position - s.attitude * settings_.centre_of_mass;

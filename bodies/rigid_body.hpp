@@ -4,27 +4,27 @@
 //   rotation, body frame (principal axes, L diagonal):    L dw/dt + w x L w = M_b            eq (12)
 //   attitude: a unit quaternion q (body -> inertial), dq/dt = q (0, w) / 2.
 //
-// Scheme (second order in time, one step t -> t + dt):
-//   translation: the trapezoidal rule, v1 = v0 + dt (a0 + a1) / 2, x1 = x0 + dt (v0 + v1) / 2 with
-//     a = (F + M g) / M at each end; exact for a constant force (the parabola).
-//   rotation: the implicit midpoint rule on eq (12) written for the body-frame angular momentum
-//     P = L w, P1 = P0 + dt (P_m x w_m + (M0 + M1) / 2) with P_m = (P0 + P1) / 2, w_m = L^-1 P_m,
-//     solved by fixed-point iteration; then q1 = q0 exp(dt w_m / 2). The midpoint rule keeps the
-//     quadratic invariants of torque-free motion, |P| and the energy P . L^-1 P / 2, exactly (up
-//     to the iteration's tolerance); the exact exponential keeps q a unit quaternion.
+// Scheme (second order in time, one step t -> t + dt), the flow's time derivative (kernels/bdf.hpp):
+//   the accelerations a = (dv/dt, dw/dt) at t + dt are the BDF2 derivatives of the velocities,
+//   (c0 v1 + c1 v0 + c2 v_-1) / dt (backward Euler on the first step), and satisfy eqs (11) and
+//   (12) with the end-of-step loads: M a_v = F1 + M g, L a_w + w1 x L w1 = M1 (w1 by fixed-point
+//   iteration on the gyroscopic term); x1 = x0 + dt (v0 + v1) / 2, and q1 = q0 times the rotation by the
+//   vector dt (w0 + w1) / 2 (its exact exponential keeps q a unit quaternion). Exact for a constant force
+//   (the parabola). The fluid's pressure answers the body's motion through the same derivative (its
+//   momentum equation's c0 / dt), so body and fluid advance as one BDF2 system: with any other
+//   rule for the body (the trapezoidal rule, say) a body much lighter than its added mass keeps an
+//   undamped oscillation of its acceleration from step to step (docs/bodies.md, section 4).
 //   The end-of-step loads F1, M1 come from the flow solver, which needs the end-of-step motion to
 //   compute them: the SIMPLE outer loop calls predict(dt) (F1 = F0), then correct(F1, M1, dt) with
 //   each new estimate (every call restarts from the committed state at t), then commit().
 //
-// Added-mass stabilisation: a body lighter than the fluid it accelerates makes this fixed-point
-// iteration diverge (the force answers the acceleration with -m_true a, and the plain update
-// multiplies the error by about -m_true / M each outer iteration). With an added mass m_a the
-// update solves (M + m_a) dv/dt = F + m_a dv/dt|previous iterate, which has the same fixed point
-// and multiplies the error by (m_a - k m_true) / (M + m_a) instead, k in [1/2, 1] depending on how
-// the fluid's pressure answers the step's acceleration (1/2 when it answers (v1 - v0) / dt, since
-// the trapezoidal rule weighs F1 by 1/2): m_a near the physical added mass converges for any M.
-// Here dv/dt is the step's mean acceleration (v1 - v0) / dt, per translational axis (inertial),
-// and likewise (w1 - w0) / dt with added moments of inertia per body axis.
+// Coupling: a body lighter than the fluid it accelerates makes that fixed-point iteration diverge
+// (the force answers the acceleration with -m_a a, and the plain update multiplies the error by
+// -m_a / M each outer iteration). With an added-mass matrix S the update solves
+// (M_rigid + S) a = F1 + M g + S a|previous iterate, which has the same fixed point and multiplies
+// the error by (M_rigid + S)^-1 (S - m_a): zero where S is the fluid's own added mass, whatever the
+// ratio to the body's. The flow solver computes S each step from Poisson solves
+// (set_fluid_response); the case's `added_mass` (a diagonal) overrides it.
 //
 // Conventions: x forward, y spanwise, z up, gravity along -z (docs/architecture.md section 3). The pitch
 // angle theta is positive nose-up, which is a NEGATIVE rotation about +y in this right-handed
@@ -65,8 +65,9 @@ struct RigidBodySettings {
   Eigen::Vector3d centre_of_mass{0, 0, 0};  // in the body frame [m]
   Eigen::Vector3d gravity{0, 0, -9.81};     // inertial [m/s^2]
   DofMask free_dofs = DofMask::all();       // mode free only; locked DOFs keep their initial velocity
-  // Added mass for the stabilised coupling: [0..2] kg along inertial x, y, z; [3..5] kg m^2 about
-  // body x, y, z. 0: the plain update.
+  // An override of the fluid's added mass in the coupled update (a diagonal S): [0..2] kg along
+  // inertial x, y, z; [3..5] kg m^2 about body x, y, z. All 0 (the default): the matrix of
+  // set_fluid_response.
   std::array<double, 6> added_mass{0, 0, 0, 0, 0, 0};
   int max_rotation_iterations = 100;
   double rotation_tolerance = 1e-15;  // relative change of w1 between fixed-point iterations
@@ -130,15 +131,14 @@ class RigidBody {
   // Accepts the trial: state() becomes it. Throws std::logic_error without a trial.
   void commit();
 
-  // The fluid's response to the step's mean accelerations, for the coupled update (rows: the
-  // end-of-step force, inertial, and moment, body axes; columns: dv/dt, inertial, and dw/dt, body
-  // axes): dF1 = -response d(dv/dt, dw/dt). With it, and no `added_mass` set, the update solves
-  // (M_rigid + S) a = F + M g + S a|previous iterate with S = response / 2 (the trapezoidal and
-  // midpoint rules weigh F1 by 1/2): the same fixed point, and an error factor that vanishes for
-  // the linear part of the response, whatever the ratio of added to rigid mass (docs/bodies.md).
-  // Only the rows and columns of free degrees of freedom matter. A zero matrix is the plain update.
+  // The fluid's added-mass matrix, S in the coupled update (rows: the end-of-step force, inertial,
+  // and moment, body axes; columns: the accelerations dv/dt, inertial, and dw/dt, body axes):
+  // dF1 = -S da. Only the rows and columns of free degrees of freedom matter; zero (the default)
+  // is the plain update. Ignored while the settings' `added_mass` is set.
   void set_fluid_response(const Eigen::Matrix<double, 6, 6>& response);
   const Eigen::Matrix<double, 6, 6>& fluid_response() const { return response_; }
+  // The S the update uses: diag(added_mass) when any is set, else fluid_response().
+  Eigen::Matrix<double, 6, 6> added_mass_matrix() const;
 
   // Fixed-point iterations of the last rotation update.
   int rotation_iterations() const { return rotation_iterations_; }
@@ -150,23 +150,24 @@ class RigidBody {
 
  private:
   void advance(const Eigen::Vector3d& force1, const Eigen::Vector3d& moment1, double dt);
-  // The plain update (with the per-axis `added_mass` relaxation): v1, x1 and w1 of `s1`.
-  void advance_diagonal(const RigidBodyState& s0, const Eigen::Vector3d& force1, const Eigen::Vector3d& moment1,
-                        double dt, RigidBodyState& s1);
-  // The coupled update of set_fluid_response: v1 and w1 of `s1` from the mean loads.
-  void advance_coupled(const RigidBodyState& s0, const Eigen::Vector3d& force1, const Eigen::Vector3d& moment1,
-                       double dt, RigidBodyState& s1);
   Eigen::Vector3d translational_acceleration(const Eigen::Vector3d& force) const;
   Eigen::Vector3d angular_acceleration(const Eigen::Vector3d& angular_velocity, const Eigen::Vector3d& moment) const;
 
   RigidBodySettings settings_;
   RigidBodyState initial_, state_, trial_;
   bool has_trial_ = false;
-  Eigen::Vector3d previous_dvdt_ = Eigen::Vector3d::Zero();  // the last iterate's (v1 - v0) / dt
-  Eigen::Vector3d previous_dwdt_ = Eigen::Vector3d::Zero();  // the last iterate's (w1 - w0) / dt
+  // What the BDF2 derivative needs of the step before the committed one (what a restart must
+  // hold besides the committed state and the fluid response).
+  struct StepHistory {
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          // v at t - dt
+    Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // w at t - dt
+    double dt = 0;                                               // the committed step's length
+    long steps = 0;                                              // steps committed; 0: backward Euler
+  } history_;
+  Eigen::Vector3d previous_dvdt_ = Eigen::Vector3d::Zero();  // the last iterate's dv/dt
+  Eigen::Vector3d previous_dwdt_ = Eigen::Vector3d::Zero();  // the last iterate's dw/dt
   int rotation_iterations_ = 0;
   Eigen::Matrix<double, 6, 6> response_ = Eigen::Matrix<double, 6, 6>::Zero();
-  bool coupled_ = false;  // a non-zero response over the free DOFs, and no added_mass override
   std::vector<std::string> warnings_;
 };
 

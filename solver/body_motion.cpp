@@ -37,8 +37,12 @@ BodyMotion::BodyMotion(const Grid& grid, const Case& c, FlowFields& fields) : gr
     bodies::BodyShape shape;
     if (b.type == BodyType::wedge)
       shape.add(bodies::placed(bodies::make_wedge(b.deadrise_deg, b.half_width), place));
-    else
+    else if (b.type == BodyType::asymmetric_wedge)
       shape.add(bodies::placed(bodies::make_asymmetric_wedge(b.beta_left_deg, b.beta_right_deg, b.height), place));
+    else if (b.type == BodyType::cylinder)
+      shape.add(bodies::placed(bodies::make_cylinder_y(b.radius), place));
+    else
+      shape.add(bodies::placed(bodies::make_elliptic_cylinder_y(b.semi_axes[0], b.semi_axes[1]), place));
     geometry_ = bodies::compute_cut_cells(grid.metric(), shape, fields.fluid_fraction, fields.aperture, options);
   }
   if (b.type != BodyType::none && geometry_.surface.size == 0)

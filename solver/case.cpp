@@ -26,6 +26,8 @@ const char* to_string(BodyType t) {
     case BodyType::wedge: return "wedge";
     case BodyType::asymmetric_wedge: return "asymmetric_wedge";
     case BodyType::stl: return "stl";
+    case BodyType::cylinder: return "cylinder";
+    case BodyType::elliptic_cylinder: return "elliptic_cylinder";
   }
   return "?";
 }
@@ -328,7 +330,8 @@ Case parse_case(const std::string& text, const std::string& source) {
   }
   {
     TableReader b = top.sub("body");
-    const std::array<BodyType, 4> types{BodyType::none, BodyType::wedge, BodyType::asymmetric_wedge, BodyType::stl};
+    const std::array<BodyType, 6> types{BodyType::none,  BodyType::wedge,    BodyType::asymmetric_wedge,
+                                        BodyType::stl,   BodyType::cylinder, BodyType::elliptic_cylinder};
     Body& body = c.body;
     body.type = b.choice("type", body.type, types);
     const bool has_body = body.type != BodyType::none;
@@ -343,6 +346,14 @@ Case parse_case(const std::string& text, const std::string& source) {
     } else if (body.type == BodyType::stl) {
       body.stl_file = b.string("file", body.stl_file);
       if (body.stl_file.empty()) b.fail_at(b.node("file"), "file", "is required for type = \"stl\"");
+    } else if (body.type == BodyType::cylinder) {
+      body.radius = b.number("radius", body.radius, 0, huge, true, true);
+    } else if (body.type == BodyType::elliptic_cylinder) {
+      const std::vector<double> ab = b.numbers("semi_axes", 2, true);
+      for (size_t a = 0; a < ab.size(); ++a) {
+        if (!(ab[a] > 0)) b.fail_at(b.node("semi_axes"), "semi_axes", "must be positive");
+        body.semi_axes[a] = ab[a];
+      }
     }
     if (has_body) {
       body.mass = b.number("mass", body.mass, 0, huge, true, true);

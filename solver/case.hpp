@@ -45,7 +45,7 @@ struct Boundaries {
                                    BoundaryKind::wall_no_slip,   BoundaryKind::pressure_outlet};
 };
 
-enum class BodyType { none, wedge, asymmetric_wedge, stl };
+enum class BodyType { none, wedge, asymmetric_wedge, stl, cylinder, elliptic_cylinder };
 const char* to_string(BodyType t);
 
 // A pressure probe on the body's surface: the pressure of the cut cell whose surface piece lies
@@ -63,6 +63,8 @@ struct Body {
   double beta_right_deg = 0;      // asymmetric wedge
   double height = 0;              // m, asymmetric wedge
   std::string stl_file;           // stl
+  double radius = 0;              // m, cylinder (axis along y through the body origin)
+  std::array<double, 2> semi_axes{0, 0};  // m, elliptic cylinder: along body x, along body z
   double mass = 0;                // kg (kg/m in 2D)
   std::array<double, 3> inertia{0, 0, 0};         // kg m^2 about the centre of mass, body axes
   std::array<double, 3> centre_of_mass{0, 0, 0};  // m, body frame

@@ -29,17 +29,6 @@ VofTransport::Options vof_options(const Case& c) {
 }
 }  // namespace
 
-BdfCoefficients BdfCoefficients::for_step(double dt, double dt_previous, bool first) {
-  BdfCoefficients b;
-  if (!first) {
-    const Real w = dt / dt_previous;
-    b.c0 = (1 + 2 * w) / (1 + w);
-    b.c1 = -(1 + w);
-    b.c2 = w * w / (1 + w);
-  }
-  return b;
-}
-
 FlowSolver::FlowSolver(const Grid& grid, const Case& c, FlowFields& fields)
     : grid_(grid), case_(c), f_(fields), bc_(grid, c), vof_(grid, vof_options(c)), pressure_(grid),
       vof_fraction_(fields.fluid_fraction) {
@@ -186,9 +175,8 @@ StepStats FlowSolver::step(double dt, double dt_previous, bool first) {
   advance_interface(dt, st);
   update_mixture_properties();
   const kernels::PoissonOperator op = assemble_pressure_operator(st);
-  const BdfCoefficients bdf = BdfCoefficients::for_step(dt, dt_previous, first);
-  if (coupling_) update_fluid_response(bdf, op, st);
-  simple_loop(dt, bdf, op, frame, st);
+  if (coupling_) update_fluid_response(op, st);
+  simple_loop(dt, BdfCoefficients::for_step(dt, dt_previous, first), op, frame, st);
   update_turbulence(dt);
   finish_step(dt, frame, st);
   return st;
@@ -238,8 +226,7 @@ kernels::PoissonOperator FlowSolver::assemble_pressure_operator(StepStats& st) {
   return op;
 }
 
-void FlowSolver::update_fluid_response(const BdfCoefficients& bdf, const kernels::PoissonOperator& op,
-                                       StepStats& st) {
+void FlowSolver::update_fluid_response(const kernels::PoissonOperator& op, StepStats& st) {
   const std::array<bool, 6> motions = coupling_->response_motions(grid_.is_2d());
   double response[6][6] = {};
   bool any = false;
@@ -272,14 +259,15 @@ void FlowSolver::update_fluid_response(const BdfCoefficients& bdf, const kernels
     st.response_solves += 1;
     st.response_iterations += ps.iterations;
     st.pressure_seconds += ps.seconds;
-    // The impulse the fluid gives the body for a unit velocity change is the loads of phi, so the
-    // added mass's column j is -loads(phi); the end-of-step loads answer the step's mean
-    // acceleration a with p' = (c0 / dt) phi(dt a).
+    // A unit change of the body's velocity changes the end-of-step pressure by (c0 / dt) phi
+    // (the pressure correction's right-hand side is (c0 / dt) times the surface flux), and the
+    // body's BDF2 acceleration by c0 / dt: the loads answer that acceleration with loads(phi),
+    // so the added mass's column j is -loads(phi), whatever the step and its coefficients.
     const kernels::BodyLoads l =
         kernels::pressure_loads(body_.count, body_.cells, body_.area_vector, body_.centroid, phi, com);
     for (int a = 0; a < 3; ++a) {
-      response[a][j] = -bdf.c0 * l.force[a];
-      response[3 + a][j] = -bdf.c0 * l.moment[a];
+      response[a][j] = -l.force[a];
+      response[3 + a][j] = -l.moment[a];
     }
   }
   coupling_->set_fluid_response(response);

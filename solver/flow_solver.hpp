@@ -17,6 +17,7 @@
 // With max_outer = 1 a step is a projection method (incremental pressure correction).
 #pragma once
 
+#include "kernels/bdf.hpp"
 #include "kernels/body_force.hpp"
 #include "kernels/momentum.hpp"
 #include "solver/boundary.hpp"
@@ -46,7 +47,7 @@ class BodyCoupling {
   // The fluid's response to the body's accelerations (FlowSolver::update_fluid_response), in grid
   // axes about the centre of mass: which unit motions it needs (0..2: translation along grid x, y,
   // z; 3..5: rotation about them), and the response itself, rows (F, M), columns those motions:
-  // dF1 = -response d(a), for the end-of-step loads against the step's mean accelerations.
+  // dF1 = -response da, the end-of-step loads against the body's end-of-step accelerations.
   virtual std::array<bool, 6> response_motions(bool is_2d) const = 0;
   virtual void set_fluid_response(const double response[6][6]) = 0;
 };
@@ -78,12 +79,7 @@ struct StepStats {
   int response_iterations = 0;     // their CG iterations
 };
 
-// Variable-step BDF2 coefficients of the time derivative (c0 u^{n+1} + c1 u^n + c2 u^{n-1}) / dt;
-// BDF1 (1, -1, 0) on the first step, which has no u^{n-1}.
-struct BdfCoefficients {
-  Real c0 = 1, c1 = -1, c2 = 0;
-  static BdfCoefficients for_step(double dt, double dt_previous, bool first);
-};
+using kernels::BdfCoefficients;  // the time derivative of the step (kernels/bdf.hpp)
 
 // The far field moves with the grid: on the pressure outlets the still water's hydrostatic
 // pressure changes with the pose, and the first pressure correction of a step brings the outlet
@@ -143,12 +139,11 @@ class FlowSolver {
   void update_mixture_properties();
   // The pressure operator for this step's density, and the multigrid hierarchy's update.
   kernels::PoissonOperator assemble_pressure_operator(StepStats& st);
-  // The fluid's response to the body's accelerations, for a coupling that needs no tuning: for
-  // each unit motion of the body (coupling_->response_motions) the potential phi of
-  // A phi = its surface flux (the pressure impulse of a unit velocity change, this step's
-  // density and outlets), and the loads of phi: -(added mass) columns. The response of the
-  // end-of-step loads to the step's mean acceleration is c0 times the added mass (docs/bodies.md).
-  void update_fluid_response(const BdfCoefficients& bdf, const kernels::PoissonOperator& op, StepStats& st);
+  // The fluid's added-mass matrix, for a coupling that needs no tuning (docs/bodies.md, section
+  // 4): for each unit motion of the body (coupling_->response_motions) the potential phi of
+  // A phi = its surface flux, with this step's operator (density, outlets), and the loads of phi,
+  // a column of -(added mass) about the centre of mass. Warm-started from the last step's phi.
+  void update_fluid_response(const kernels::PoissonOperator& op, StepStats& st);
   // 4. The SIMPLE outer loop: each iteration a momentum predictor, a pressure correction and the
   //    body's update, until the outer residuals fall below outer_tolerance. `frame` is the
   //    end-of-step mesh motion, updated with the body's.

@@ -1,5 +1,5 @@
 // The 6-DOF integrator (bodies/rigid_body.hpp) against closed-form motions: the parabola of a
-// constant force, the invariants of torque-free rotation (Euler), the harmonic oscillator, and
+// constant force, the invariants of torque-free rotation (Euler) to second order, the harmonic oscillator, and
 // exact prescribed motion; the DOF mask, the inertia checks, the half model and the added-mass
 // stabilised coupling.
 #include "bodies/geometry.hpp"
@@ -62,44 +62,51 @@ TEST(RigidBody, ConstantForceGivesTheParabola) {
     EXPECT_NEAR(body.state().velocity.z(), init.velocity.z() + accel.z() * t, 1e-12);
   }
   std::printf("constant force, 200 steps: largest relative position error %.2e\n", worst);
-  // The trapezoidal rule integrates a constant acceleration exactly: only round-off is left
+  // BDF2 velocities and the trapezoidal position integrate a constant acceleration exactly: only round-off is left
   // (200 steps of additions at |x| ~ 10, about 1e-14 relative).
   EXPECT_LT(worst, 1e-10);
 }
 
-TEST(RigidBody, TorqueFreeRotationKeepsInvariants) {
+TEST(RigidBody, TorqueFreeRotationKeepsInvariantsToSecondOrder) {
   const Eigen::Vector3d inertia(1, 2, 3);
   RigidBodySettings s = free_body(1, inertia);
   RigidBodyState init;
   // Mostly about the intermediate axis, so the body tumbles (the unstable Euler case): a hard
-  // test of the invariants. |w| dt = 0.01.
+  // test of the invariants. 10 s at |w| dt = 0.01 and 0.005.
   init.angular_velocity = Eigen::Vector3d(0.3, 1.0, 0.4).normalized();
   init.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -1).normalized()));
-  const double dt = 0.01;
-  RigidBody body(s, init);
   auto energy = [&](const RigidBodyState& st) { return 0.5 * st.angular_velocity.dot(inertia.cwiseProduct(st.angular_velocity)); };
   auto momentum = [&](const RigidBodyState& st) { return Eigen::Vector3d(st.attitude * inertia.cwiseProduct(st.angular_velocity)); };
-  const double e0 = energy(body.state());
-  const Eigen::Vector3d l0 = momentum(body.state());
-  double worst_e = 0, worst_l = 0, worst_dir = 0;
-  for (int n = 0; n < 1000; ++n) {
-    step(body, dt, 1, [](const RigidBodyState&, Eigen::Vector3d& f, Eigen::Vector3d& m) {
-      f.setZero();
-      m.setZero();
-    });
-    worst_e = std::max(worst_e, std::abs(energy(body.state()) / e0 - 1));
-    worst_l = std::max(worst_l, std::abs(momentum(body.state()).norm() / l0.norm() - 1));
-    worst_dir = std::max(worst_dir, (momentum(body.state()) - l0).norm() / l0.norm());
+  double drift[2][3];
+  for (int level = 0; level < 2; ++level) {
+    const double dt = 0.01 / (1 << level);
+    RigidBody body(s, init);
+    const double e0 = energy(body.state());
+    const Eigen::Vector3d l0 = momentum(body.state());
+    double worst_e = 0, worst_l = 0, worst_dir = 0;
+    for (int n = 0; n < (1000 << level); ++n) {
+      step(body, dt, 1, [](const RigidBodyState&, Eigen::Vector3d& f, Eigen::Vector3d& m) {
+        f.setZero();
+        m.setZero();
+      });
+      worst_e = std::max(worst_e, std::abs(energy(body.state()) / e0 - 1));
+      worst_l = std::max(worst_l, std::abs(momentum(body.state()).norm() / l0.norm() - 1));
+      worst_dir = std::max(worst_dir, (momentum(body.state()) - l0).norm() / l0.norm());
+    }
+    drift[level][0] = worst_e;
+    drift[level][1] = worst_l;
+    drift[level][2] = worst_dir;
+    std::printf("torque-free, 10 s at |w| dt = %g: energy drift %.2e, |L| drift %.2e, inertial L vector drift %.2e\n",
+                dt, worst_e, worst_l, worst_dir);
   }
-  std::printf("torque-free, 1000 steps of |w| dt = 0.01: energy drift %.2e, |L| drift %.2e, "
-              "inertial L vector drift %.2e\n", worst_e, worst_l, worst_dir);
-  // The implicit midpoint rule conserves both quadratic invariants exactly; what is left is the
-  // fixed-point tolerance (1e-15) and round-off over 1000 steps.
-  EXPECT_LT(worst_e, 1e-8);
-  EXPECT_LT(worst_l, 1e-8);
-  // The direction of L in the inertial frame is not an invariant of the scheme, only second-order
-  // accurate: its drift is O(dt^2) over the run, well below 1e-2 at this step.
-  EXPECT_LT(worst_dir, 1e-2);
+  // BDF2 (the flow's derivative, kept for the coupling) does not conserve the quadratic
+  // invariants as the implicit midpoint rule would: it damps the tumbling at O(dt^2) over a fixed
+  // time. At |w| dt = 0.01 the drifts are a few 1e-5 (measured 3.7e-5, 1.7e-5 and 3.7e-5), and each
+  // must fall at least 3.5-fold when dt halves.
+  for (int q = 0; q < 3; ++q) {
+    EXPECT_LT(drift[0][q], 1e-4) << "invariant " << q;
+    EXPECT_GT(drift[0][q] / drift[1][q], 3.5) << "invariant " << q;
+  }
 }
 
 TEST(RigidBody, MaskHoldsLockedCoordinatesExactly) {
@@ -271,10 +278,10 @@ TEST(RigidBody, GridPoseFollowsTheBody) {
 }
 
 TEST(RigidBody, AddedMassStabilisesALightBody) {
-  // A heave-only body of 1 kg in a fluid whose pressure answers the step's acceleration with an
-  // added mass of 10 kg: F1 = -m_true (v1 - v0) / dt. The coupled fixed point (trapezoidal rule,
-  // F0 = 0): a = M g / (M + m_true / 2). The plain update multiplies the error by
-  // -m_true / (2 M) = -5 per iteration; the stabilised one by (m_a - m_true / 2) / (M + m_a).
+  // A heave-only body of 1 kg in a fluid whose pressure answers the body's acceleration with an
+  // added mass of 10 kg: F1 = -m_true a, a = (v1 - v0) / dt on the first (backward Euler) step.
+  // The coupled fixed point: a = M g / (M + m_true). The plain update multiplies the error by
+  // -m_true / M = -10 per iteration; the stabilised one by (m_a - m_true) / (M + m_a).
   const double m_true = 10, dt = 1e-3;
   auto run = [&](double added, int iterations) {
     RigidBodySettings s = free_body(1, {1, 1, 1});
@@ -289,11 +296,48 @@ TEST(RigidBody, AddedMassStabilisesALightBody) {
     }
     return (body.trial().velocity.z() - body.state().velocity.z()) / dt;
   };
-  const double exact = -9.81 / (1 + m_true / 2);
+  const double exact = -9.81 / (1 + m_true);
   const double start = std::abs(-9.81 - exact);  // the predictor's error
-  EXPECT_GT(std::abs(run(0, 6) - exact), 1e3 * start);              // 5^6 ~ 1.6e4: diverges
-  EXPECT_LT(std::abs(run(m_true, 40) - exact), 1e-10 * start);      // 0.45^40 ~ 2e-14
-  EXPECT_LT(std::abs(run(m_true / 2, 1) - exact), 1e-12 * start);   // factor 0: one iteration
+  EXPECT_GT(std::abs(run(0, 4) - exact), 1e3 * start);              // 10^4: diverges
+  EXPECT_LT(std::abs(run(2 * m_true, 40) - exact), 1e-10 * start);  // (10/21)^40 ~ 1e-13
+  EXPECT_LT(std::abs(run(m_true, 1) - exact), 1e-12 * start);       // factor 0: one iteration
+}
+
+TEST(RigidBody, LightBodyAcceleratesSteadilyWithTheFluidsDerivative) {
+  // A heave-only body of 1 kg under a constant net force, in a fluid of added mass 100 kg whose
+  // end-of-step pressure answers the body's BDF2 acceleration (as the flow solver's does):
+  // F_n = B - m_a (c0 v_n + c1 v_{n-1} + c2 v_{n-2}) / dt. Body and fluid then share one
+  // derivative, and the exact constant acceleration (B + M g) / (M + m_a) comes out at every
+  // step, from the first. With the trapezoidal rule for the body the same coupled system has a
+  // root near -1 (-0.99 at this ratio): the acceleration would alternate between about twice the
+  // answer and zero for hundreds of steps.
+  const double mass = 1, m_added = 100, buoyancy = 2 * 9.81, dt = 1e-3;
+  RigidBodySettings s = free_body(mass, {1, 1, 1});
+  s.gravity = Eigen::Vector3d(0, 0, -9.81);
+  s.free_dofs = DofMask::from_names({"heave"});
+  RigidBody body(s, RigidBodyState{});
+  Eigen::Matrix<double, 6, 6> k = Eigen::Matrix<double, 6, 6>::Zero();
+  k(heave, heave) = m_added;
+  body.set_fluid_response(k);
+  body.set_loads({0, 0, buoyancy}, Eigen::Vector3d::Zero());  // at rest: hydrostatic only
+  const double exact = (buoyancy - mass * 9.81) / (mass + m_added);
+  double v_m1 = 0, worst = 0;
+  for (int n = 1; n <= 20; ++n) {
+    const double c0 = n == 1 ? 1.0 : 1.5, c1 = n == 1 ? -1.0 : -2.0, c2 = n == 1 ? 0.0 : 0.5;
+    const double v0 = body.state().velocity.z();
+    body.predict(dt);
+    for (int it = 0; it < 3; ++it) {
+      const double a = (c0 * body.trial().velocity.z() + c1 * v0 + c2 * v_m1) / dt;
+      body.correct({0, 0, buoyancy - m_added * a}, Eigen::Vector3d::Zero(), dt);
+    }
+    const double a = (c0 * body.trial().velocity.z() + c1 * v0 + c2 * v_m1) / dt;
+    worst = std::max(worst, std::abs(a / exact - 1));
+    v_m1 = v0;
+    body.commit();
+  }
+  std::printf("added mass 100 M, 20 steps: largest relative error of the acceleration %.2e\n", worst);
+  EXPECT_LT(worst, 1e-10);  // exact up to round-off
+  EXPECT_NEAR(body.state().velocity.z(), exact * 20 * dt, 1e-12);
 }
 
 TEST(RigidBody, HalfModelTakesHalfTheMassAndInertia) {
@@ -313,12 +357,12 @@ TEST(RigidBody, HalfModelTakesHalfTheMassAndInertia) {
 
 TEST(RigidBody, FluidResponseCouplesSurgeHeavePitchAtRatio100) {
   // A body of 1 kg and 0.01 kg m^2 free in surge, heave and pitch, in a fluid whose end-of-step
-  // loads answer the step's mean accelerations a = (dv/dt, dw/dt) through a full added-mass
-  // matrix K (ratios 100, 60 and 45 to the body's own, with surge-heave, surge-pitch and
-  // heave-pitch cross terms): (F1, M1) = -K a. The coupled fixed point of the trapezoidal and
-  // midpoint rules with F0 = 0 solves (M_rigid + K / 2) a = M g. The plain update multiplies
-  // the error by about -K / (2 M) per iteration and diverges; with the response given
-  // (set_fluid_response), the error factor of the linear response is zero: one correction.
+  // loads answer the accelerations a = (dv/dt, dw/dt) (backward Euler on this first step) through
+  // a full added-mass matrix K (ratios 60, 100 and 45 to the body's own, with surge-heave,
+  // surge-pitch and heave-pitch cross terms): (F1, M1) = -K a. The coupled fixed point solves
+  // (M_rigid + K) a = M g. The plain update multiplies the error by about -K / M per iteration
+  // and diverges; with the response given (set_fluid_response), the error factor of the linear
+  // response is zero: one correction.
   const double dt = 1e-3;
   Eigen::Matrix<double, 6, 6> k = Eigen::Matrix<double, 6, 6>::Zero();
   k(surge, surge) = 60;
@@ -351,7 +395,7 @@ TEST(RigidBody, FluidResponseCouplesSurgeHeavePitchAtRatio100) {
   Eigen::Matrix3d a;
   const double rigid[6] = {1, 1, 1, 0.01, 0.01, 0.01};
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) a(r, c) = 0.5 * k(f[r], f[c]) + (r == c ? rigid[f[r]] : 0.0);
+    for (int c = 0; c < 3; ++c) a(r, c) = k(f[r], f[c]) + (r == c ? rigid[f[r]] : 0.0);
   const Eigen::Vector3d exact = a.partialPivLu().solve(Eigen::Vector3d(0, -9.81, 0));
   const double start = (Eigen::Vector3d(0, -9.81, 0) - exact).norm();  // the predictor's error
   EXPECT_GT((run(false, 4) - exact).norm(), 1e3 * start);              // diverges
