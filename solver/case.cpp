@@ -369,6 +369,7 @@ Case parse_case(const std::string& text, const std::string& source) {
         if (am[a] < 0) b.fail_at(b.node("added_mass"), "added_mass", "must not be negative");
         body.added_mass[a] = am[a];
       }
+      body.max_acceleration = b.number("max_acceleration", body.max_acceleration, 0, huge, true);
       std::set<std::string> names;
       for (TableReader pr : b.subs("probes")) {
         Probe probe;

@@ -71,7 +71,8 @@ struct Body {
   std::array<double, 3> position{0, 0, 0};        // m, inertial position of the body origin
   double pitch_deg = 0;           // positive nose-up
   bool half_model = false;        // symmetry plane y = 0: half the mass and inertia
-  std::array<double, 6> added_mass{0, 0, 0, 0, 0, 0};  // coupling stabilisation (docs/bodies.md)
+  std::array<double, 6> added_mass{0, 0, 0, 0, 0, 0};  // an override of the computed added mass (docs/bodies.md)
+  double max_acceleration = 1e4 * 9.81;  // m/s^2: a free body's acceleration above this stops the run
   std::vector<Probe> probes;      // [[body.probes]]
 };
 

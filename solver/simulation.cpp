@@ -51,6 +51,32 @@ double Simulation::water_volume() const {
   return kernels::water_volume(grid_.range(Range::interior), grid_.metric(), fields_.alpha, fields_.fluid_fraction);
 }
 
+GuardLimits Simulation::guard_limits() const {
+  GuardLimits g;
+  g.outer_tolerance = case_.solver.outer_tolerance;
+  g.adaptive = case_.time.adaptive;
+  g.dt_min = case_.time.dt_min;
+  g.gravity = case_.fluids.gravity;
+  g.max_acceleration = body_ && case_.motion.mode == MotionMode::free ? case_.body.max_acceleration : 0;
+  return g;
+}
+
+GuardSample Simulation::guard_sample(const StepStats& st, double dt, double t_new) const {
+  GuardSample g;
+  g.step = step_ + 1;
+  g.time = t_new;
+  g.dt = dt;
+  g.outer_residual = st.outer_residual;
+  g.pressure_converged = st.pressure_converged;
+  if (body_ && case_.motion.mode == MotionMode::free) {
+    // Translation plus rotation times the radius of gyration: one acceleration scale [m/s^2].
+    const bodies::RigidBody& b = body_->rigid_body();
+    const double gyration = std::sqrt(b.settings().inertia.maxCoeff() / b.settings().mass);
+    g.acceleration = b.state().acceleration.norm() + gyration * b.state().angular_acceleration.norm();
+  }
+  return g;
+}
+
 double Simulation::next_dt(double dt) const {
   const TimeControl& tc = case_.time;
   if (!tc.adaptive) return tc.dt;
@@ -219,6 +245,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
   double next_snapshot = case_.output.snapshot_interval > 0 ? case_.output.snapshot_interval : tc.end * 2;
   double next_checkpoint = case_.output.checkpoint_interval > 0 ? case_.output.checkpoint_interval : tc.end * 2;
 
+  DivergenceGuard guard(guard_limits());
   double dt = tc.dt, dt_previous = tc.dt;
   auto last_print = std::chrono::steady_clock::now() - std::chrono::hours(1);
   StepStats st;
@@ -232,19 +259,28 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
     st.step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
     const double t_new = time_ + dt;
 
-    // Divergence guard: nothing of a bad step is written.
-    std::string bad = non_finite_field(grid_, fields_);
-    std::ostringstream why;
+    // Divergence guard. The coupling's symptoms come first (a diverging body drives the fields to
+    // a Courant number or a NaN a few steps later, which would hide the cause). Nothing of a step
+    // with non-finite fields or a runaway Courant number is written; a finite step that ends a
+    // symptom's streak is kept, written, and then stops the run.
+    std::string cause = guard.check(guard_sample(st, dt, t_new));
+    const std::string bad = non_finite_field(grid_, fields_);
+    std::ostringstream state;
     if (!bad.empty())
-      why << "field " << bad << " is not finite";
+      state << "field " << bad << " is not finite";
     else if (st.flow_courant > case_.solver.max_courant_abort)
-      why << "field velocity: Courant number " << st.flow_courant << " exceeds " << case_.solver.max_courant_abort;
-    if (!why.str().empty()) {
+      state << "Courant number: field velocity reaches " << st.flow_courant << ", above max_courant_abort = "
+            << case_.solver.max_courant_abort;
+    const bool keep = state.str().empty();
+    if (cause.empty()) cause = state.str();
+    if (!cause.empty() && !keep) {
       if (history) history->write_hdf5();
       std::ostringstream msg;
-      msg << "run diverged at step " << step_ + 1 << ", t = " << t_new << " s (dt = " << dt << " s): " << why.str()
-          << "; the output up to step " << step_ << " (t = " << time_ << " s) is kept"
-          << (write ? " in " + run_dir : "") << ". Try a smaller dt or max_courant.";
+      msg << "run diverged at step " << step_ + 1 << ", t = " << t_new << " s (dt = " << dt << " s): " << cause;
+      if (cause != state.str()) msg << " (and then " << state.str() << ")";
+      msg << "; the output up to step " << step_ << " (t = " << time_ << " s) is kept"
+          << (write ? " in " + run_dir : "") << "."
+          << (cause == state.str() ? " Try a smaller dt or max_courant." : "");
       throw DivergenceError(msg.str());
     }
     time_ = t_new;
@@ -260,6 +296,18 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
 
     if (history && step_ % case_.output.history_interval == 0) {
       history->append(history_row(st, dt, volume));
+    }
+    if (!cause.empty()) {
+      // The step is finite: its fields are the last good ones, written before the stop.
+      if (history) {
+        if (step_ % case_.output.history_interval != 0) history->append(history_row(st, dt, volume));
+        history->write_hdf5();
+      }
+      if (snapshots) snapshots->write(grid_, fields_, time_, step_, pose_);
+      std::ostringstream msg;
+      msg << "run stopped at step " << step_ << ", t = " << time_ << " s (dt = " << dt << " s): " << cause
+          << (write ? "; the history and the fields of this step are in " + run_dir : "");
+      throw DivergenceError(msg.str());
     }
     const bool last = !(time_ < tc.end - t_eps) || (tc.max_steps > 0 && step_ >= tc.max_steps);
     if (snapshots && (time_ >= next_snapshot - t_eps || last)) {

@@ -3,6 +3,7 @@
 
 #include "solver/body_motion.hpp"
 #include "solver/case.hpp"
+#include "solver/divergence_guard.hpp"
 #include "solver/fields.hpp"
 #include "solver/flow_solver.hpp"
 #include "solver/grid.hpp"
@@ -50,6 +51,9 @@ class Simulation {
 
  private:
   double next_dt(double dt) const;
+  GuardLimits guard_limits() const;
+  // The guard's view of the step just computed (step_ + 1, ending at t_new).
+  GuardSample guard_sample(const StepStats& st, double dt, double t_new) const;
   // One row of the time history (all its columns: name, unit, value), after step_ at time_.
   HistoryRow history_row(const StepStats& st, double dt, double volume) const;
 

@@ -1,0 +1,38 @@
+#include "solver/divergence_guard.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace plunge::solver {
+
+std::string DivergenceGuard::check(const GuardSample& s) {
+  std::ostringstream why;
+  high_residual_ = s.outer_residual > 10 * limits_.outer_tolerance ? high_residual_ + 1 : 0;
+  unconverged_pressure_ = s.pressure_converged ? 0 : unconverged_pressure_ + 1;
+  const bool grows = last_acceleration_ > 0 && s.acceleration > limits_.gravity && s.acceleration >= 3 * last_acceleration_;
+  growth_ = grows ? growth_ + 1 : 0;
+  last_acceleration_ = s.acceleration;
+  at_dt_min_ = limits_.adaptive && s.dt <= limits_.dt_min * (1 + 1e-12) ? at_dt_min_ + 1 : 0;
+
+  if (limits_.max_acceleration > 0 && s.acceleration > limits_.max_acceleration) {
+    why << "coupling: the body's acceleration " << s.acceleration << " m/s^2 exceeds [body] max_acceleration = "
+        << limits_.max_acceleration << " m/s^2";
+  } else if (growth_ >= growth_steps) {
+    why << "coupling: the body's acceleration grew 3-fold or more in each of the last " << growth_steps
+        << " steps (now " << s.acceleration << " m/s^2)";
+  } else if (high_residual_ >= residual_steps && unconverged_pressure_ >= residual_steps) {
+    why << "pressure solve: it stopped short of pressure_tolerance, and the outer residual stayed above 10 x "
+        << "outer_tolerance, in each of the last " << residual_steps << " steps (now " << s.outer_residual
+        << "; raise pressure_max_iterations or check the pressure boundaries)";
+  } else if (high_residual_ >= residual_steps) {
+    why << "coupling: the SIMPLE outer residual stayed above 10 x outer_tolerance = " << 10 * limits_.outer_tolerance
+        << " in each of the last " << residual_steps << " steps (now " << s.outer_residual
+        << "; raise max_outer or lower dt)";
+  } else if (at_dt_min_ >= dt_min_steps) {
+    why << "Courant number: the adaptive step has been held at dt_min = " << limits_.dt_min << " s for "
+        << dt_min_steps << " steps";
+  }
+  return why.str();
+}
+
+}  // namespace plunge::solver
