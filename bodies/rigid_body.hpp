@@ -13,7 +13,7 @@
 //   (the parabola). The fluid's pressure answers the body's motion through the same derivative (its
 //   momentum equation's c0 / dt), so body and fluid advance as one BDF2 system: with any other
 //   rule for the body (the trapezoidal rule, say) a body much lighter than its added mass keeps an
-//   undamped oscillation of its acceleration from step to step (docs/bodies.md, section 4).
+//   undamped oscillation of its acceleration from step to step (docs/bodies.md, section 5).
 //   The end-of-step loads F1, M1 come from the flow solver, which needs the end-of-step motion to
 //   compute them: the SIMPLE outer loop calls predict(dt) (F1 = F0), then correct(F1, M1, dt) with
 //   each new estimate (every call restarts from the committed state at t), then commit().

@@ -2,7 +2,7 @@
 // time stepping: du/dt at t^{n+1} ~ (c0 u^{n+1} + c1 u^n + c2 u^{n-1}) / dt, dt = t^{n+1} - t^n.
 // One definition for the flow (the momentum equation's time term, the pressure correction's c0/dt)
 // and the rigid body (bodies/rigid_body.hpp), whose velocity update must use the same derivative
-// as the fluid that answers it (docs/bodies.md, section 4). No Kokkos: the host integrator uses it.
+// as the fluid that answers it (docs/bodies.md, section 5). No Kokkos: the host integrator uses it.
 #pragma once
 
 namespace plunge::kernels {

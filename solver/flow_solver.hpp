@@ -140,7 +140,7 @@ class FlowSolver {
   // The pressure operator for this step's density, and the multigrid hierarchy's update.
   kernels::PoissonOperator assemble_pressure_operator(StepStats& st);
   // The fluid's added-mass matrix, for a coupling that needs no tuning (docs/bodies.md, section
-  // 4): for each unit motion of the body (coupling_->response_motions) the potential phi of
+  // 5): for each unit motion of the body (coupling_->response_motions) the potential phi of
   // A phi = its surface flux, with this step's operator (density, outlets), and the loads of phi,
   // a column of -(added mass) about the centre of mass. Warm-started from the last step's phi.
   void update_fluid_response(const kernels::PoissonOperator& op, StepStats& st);

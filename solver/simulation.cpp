@@ -198,6 +198,8 @@ HistoryRow Simulation::history_row(const StepStats& st, double dt, double volume
       .add("body_residual", "-", st.body_residual)
       .add("pressure_iterations", "-", double(st.pressure_iterations))
       .add("pressure_residual", "-", st.pressure_residual)
+      .add("response_solves", "-", double(st.response_solves))
+      .add("response_iterations", "-", double(st.response_iterations))
       .add("continuity_residual", "-", st.continuity_residual)
       .add("wall_pressure_seconds", "s", st.pressure_seconds)
       .add("wall_step_seconds", "s", st.step_seconds);

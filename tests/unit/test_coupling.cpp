@@ -1,4 +1,4 @@
-// The body-fluid coupling against potential-flow starts (docs/bodies.md, section 4): a body released
+// The body-fluid coupling against potential-flow starts (docs/bodies.md, section 5): a body released
 // from rest in still water, much lighter than the water it displaces, has at its first instant the
 // acceleration of (M_rigid + M_added) a = buoyancy + weight, with the closed-form added masses of
 // the circle and the ellipse. These reach added-to-own mass ratios of 100 to 200 in the first step,
