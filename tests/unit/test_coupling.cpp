@@ -3,10 +3,12 @@
 // acceleration of (M_rigid + M_added) a = buoyancy + weight, with the closed-form added masses of
 // the circle and the ellipse. These reach added-to-own mass ratios of 100 to 200 in the first step,
 // where a partitioned coupling without the fluid's added-mass matrix diverges, and need no case key.
+#include "bodies/rigid_body.hpp"
 #include "solver/simulation.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -144,4 +146,80 @@ TEST(Coupling, SubmergedEllipseStartsAtThe3x3AddedMassSolve) {
     EXPECT_NEAR(got[2], exact[2], 0.05 * std::abs(exact[2])) << angle << " deg";
     expect_converged(r, std::to_string(angle) + " deg");
   }
+}
+
+namespace {
+
+// The asymmetric wedge (beta_L, beta_R) = (20, 40) deg of the paper's section 3.2.1, 4.6842 kg/m,
+// 5.5 m/s at contact, free in heave and pitch about its keel, 1 mm cells, a fixed step of 1e-5 s
+// to 1.2 ms after contact.
+solver::Case asymmetric_free_case(double pitch_inertia, int max_outer, double outer_tolerance) {
+  std::ostringstream t;
+  t << "[case]\nname = \"asymmetric_free\"\n"
+    << "[grid.x]\nlo = -0.3\nhi = 0.3\nstretch_ratio = 1.1\nmax_spacing = 0.01\n"
+    << "[[grid.x.zones]]\nlo = -0.04\nhi = 0.04\nspacing = 0.001\n"
+    << "[grid.y]\nlo = 0.0\nhi = 0.001\ncells = 1\n"
+    << "[grid.z]\nlo = -0.25\nhi = 0.15\nstretch_ratio = 1.1\nmax_spacing = 0.01\n"
+    << "[[grid.z.zones]]\nlo = -0.012\nhi = 0.004\nspacing = 0.001\n"
+    << "[water]\nlevel = 0.0\n"
+    << "[body]\ntype = \"asymmetric_wedge\"\nbeta_left_deg = 20.0\nbeta_right_deg = 40.0\nheight = 0.06\n"
+    << "mass = 4.6842\ninertia = [1.0, " << pitch_inertia << ", 1.0]\nposition = [0.0, 0.0, 0.001]\n"
+    << "[motion]\nmode = \"free\"\nfree_dofs = [\"heave\", \"pitch\"]\nvelocity = [0.0, 0.0, -5.4982]\n"
+    << "[boundary]\nx_lo = \"velocity_inlet\"\nx_hi = \"velocity_inlet\"\nz_lo = \"velocity_inlet\"\n"
+    << "z_hi = \"pressure_outlet\"\n"
+    << "[time]\nend = 0.0014\ndt = 1e-5\n"
+    << "[solver]\nmax_outer = " << max_outer << "\nouter_tolerance = " << outer_tolerance << "\n";
+  return solver::parse_case(t.str(), "asymmetric_free_case");
+}
+
+struct Motion {
+  std::vector<double> theta, a_z;  // pitch [deg] and heave acceleration per step
+  double added_pitch_inertia = 0;  // the computed S(pitch, pitch) at the end [kg m^2 per metre]
+};
+
+Motion run_motion(const solver::Case& c) {
+  solver::Simulation sim(c);
+  Motion m;
+  std::ostringstream log;
+  sim.run("", log, [&](const solver::Simulation& s, const solver::StepStats&) {
+    const bodies::RigidBody& b = s.body()->rigid_body();
+    m.theta.push_back(bodies::pitch_deg(b.state().attitude));
+    m.a_z.push_back(b.state().acceleration.z());
+    m.added_pitch_inertia = b.fluid_response()(bodies::pitch, bodies::pitch);
+  });
+  return m;
+}
+
+// max |a - b| over max |b|.
+double sup_error(const std::vector<double>& a, const std::vector<double>& b) {
+  double diff = 0, scale = 0;
+  for (size_t n = 0; n < b.size(); ++n) {
+    diff = std::max(diff, std::abs(a[n] - b[n]));
+    scale = std::max(scale, std::abs(b[n]));
+  }
+  return diff / scale;
+}
+
+}  // namespace
+
+TEST(Coupling, AsymmetricWedgeLightInPitchMatchesAStronglyCoupledRun) {
+  // A free-surface case with rotation: the pitch inertia is set to a tenth of the added pitch
+  // inertia the solver computes at the run's end (a first run with a heavy body measures it), so
+  // the pitch passes from heavy to ten times lighter than its added inertia through the impact,
+  // with the heave-pitch cross terms of an asymmetric body. theta(t) and a_z(t) with the case's
+  // outer loop (6 iterations, 1e-3) must be within 2% (of their largest values) of the same run
+  // with max_outer = 50 and outer_tolerance = 1e-6 at the same dt, the strongly coupled reference.
+  const Motion probe = run_motion(asymmetric_free_case(1.0, 6, 1e-3));
+  ASSERT_GT(probe.added_pitch_inertia, 0);
+  const double inertia = probe.added_pitch_inertia / 10;
+  const Motion loose = run_motion(asymmetric_free_case(inertia, 6, 1e-3));
+  const Motion strong = run_motion(asymmetric_free_case(inertia, 50, 1e-6));
+  ASSERT_EQ(loose.theta.size(), strong.theta.size());
+  const double e_theta = sup_error(loose.theta, strong.theta), e_az = sup_error(loose.a_z, strong.a_z);
+  std::printf("[ coupling ] asymmetric wedge, pitch inertia %.3g kg m^2 (added %.3g at the end): final theta %.3f "
+              "deg (strong %.3f), largest a_z %.1f m/s^2; theta error %.2f%%, a_z error %.2f%%\n",
+              inertia, probe.added_pitch_inertia, loose.theta.back(), strong.theta.back(),
+              *std::max_element(strong.a_z.begin(), strong.a_z.end()), 100 * e_theta, 100 * e_az);
+  EXPECT_LT(e_theta, 0.02);
+  EXPECT_LT(e_az, 0.02);
 }
