@@ -7,7 +7,7 @@ namespace plunge::solver {
 
 std::string DivergenceGuard::check(const GuardSample& s) {
   std::ostringstream why;
-  high_residual_ = s.outer_residual > 10 * limits_.outer_tolerance ? high_residual_ + 1 : 0;
+  high_residual_ = limits_.watch_outer_residual && s.outer_residual > 10 * limits_.outer_tolerance ? high_residual_ + 1 : 0;
   unconverged_pressure_ = s.pressure_converged ? 0 : unconverged_pressure_ + 1;
   const bool grows = last_acceleration_ > 0 && s.acceleration > limits_.gravity && s.acceleration >= 3 * last_acceleration_;
   growth_ = grows ? growth_ + 1 : 0;

@@ -11,6 +11,10 @@ namespace plunge::solver {
 
 struct GuardLimits {
   double outer_tolerance = 1e-3;     // [solver] outer_tolerance
+  // The outer-residual rules watch the coupling: on with a free body. A flow without one is run
+  // with few outer iterations by design (max_outer = 2 by default), and its residual sits above
+  // the tolerance at a start without diverging (the coarse dam break: 0.022 at step 5, tolerance 1e-3).
+  bool watch_outer_residual = true;
   bool adaptive = false;             // [time] adaptive: only then is dt at dt_min a symptom
   double dt_min = 1e-8;              // [time] dt_min [s]
   double max_acceleration = 9.81e4;  // [body] max_acceleration [m/s^2]; 0: no body

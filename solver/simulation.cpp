@@ -57,7 +57,9 @@ GuardLimits Simulation::guard_limits() const {
   g.adaptive = case_.time.adaptive;
   g.dt_min = case_.time.dt_min;
   g.gravity = case_.fluids.gravity;
-  g.max_acceleration = body_ && case_.motion.mode == MotionMode::free ? case_.body.max_acceleration : 0;
+  const bool free_body = body_ && case_.motion.mode == MotionMode::free;
+  g.max_acceleration = free_body ? case_.body.max_acceleration : 0;
+  g.watch_outer_residual = free_body;
   return g;
 }
 
@@ -69,9 +71,13 @@ GuardSample Simulation::guard_sample(const StepStats& st, double dt, double t_ne
   g.outer_residual = st.outer_residual;
   g.pressure_converged = st.pressure_converged;
   if (body_ && case_.motion.mode == MotionMode::free) {
-    // Translation plus rotation times the radius of gyration: one acceleration scale [m/s^2].
+    // Translation plus rotation times the radius of gyration of the free rotations: one
+    // acceleration scale [m/s^2] (a locked axis's moment of inertia is often a placeholder).
     const bodies::RigidBody& b = body_->rigid_body();
-    const double gyration = std::sqrt(b.settings().inertia.maxCoeff() / b.settings().mass);
+    double inertia = 0;
+    for (int d = 0; d < 3; ++d)
+      if (b.settings().free_dofs[bodies::roll + d]) inertia = std::max(inertia, b.settings().inertia[d]);
+    const double gyration = std::sqrt(inertia / b.settings().mass);
     g.acceleration = b.state().acceleration.norm() + gyration * b.state().angular_acceleration.norm();
   }
   return g;

@@ -46,6 +46,10 @@ TEST(DivergenceGuard, OuterResidualAboveTenTimesToleranceForThreeSteps) {
   DivergenceGuard p(limits);
   for (long n = 1; n <= 2; ++n) EXPECT_EQ(p.check(sample(n, 0.02, 10, 1e-5, false)), "");
   EXPECT_TRUE(contains(p.check(sample(3, 0.02, 10, 1e-5, false)), "pressure solve"));
+  // Without a free body the residual is not watched (a flow run with few outer iterations).
+  limits.watch_outer_residual = false;
+  DivergenceGuard flow(limits);
+  for (long n = 1; n <= 6; ++n) EXPECT_EQ(flow.check(sample(n, 0.02, 0)), "");
 }
 
 TEST(DivergenceGuard, AccelerationGrowingThreefoldForThreeSteps) {

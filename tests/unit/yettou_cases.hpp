@@ -1,7 +1,6 @@
 // The free fall of the 25-degree wedge of Yettou, Desrochers and Champoux (2006) (Fluid Dyn. Res.
 // 38, "Experimental study on the water impact of a symmetrical wedge"), cases/yettou_drop_half.toml:
-// the run and its comparison with the measured velocity, shared by the default suite (4 mm cells,
-// 20 ms) and the `long` one (2 mm, 40 ms).
+// the run and its comparison with the measured velocity (tests/long/test_coupling_long.cpp).
 #pragma once
 
 #include "solver/simulation.hpp"

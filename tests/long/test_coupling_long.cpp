@@ -1,0 +1,114 @@
+// Coupling validations too long for CI (label `long`; docs/bodies.md, section 5):
+//  - the Yettou drop on 4 mm cells to 20 ms (tests/unit/yettou_cases.hpp), the issue's CI size,
+//    which takes about 15 minutes on two threads: its step follows the air squeezed out from under
+//    the wedge (39 m/s at Courant 0.29 before contact). A heavy-to-light transition nobody tuned
+//    (the added mass passes the body's at 16 ms), with no coupling key. Over the measured points
+//    to 8.59 ms the rms difference must be at most 0.10 m/s (the issue's bound), the run must not
+//    be stopped by the guard, and the last outer residual must stay below 10 x outer_tolerance;
+//  - the asymmetric wedge light in pitch against a strongly coupled run (three runs, 9 minutes).
+#include "bodies/rigid_body.hpp"
+#include "solver/case.hpp"
+#include "solver/simulation.hpp"
+#include "tests/unit/yettou_cases.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace plunge;
+
+TEST(CouplingLong, YettouDropFollowsTheMeasuredVelocityOn4mmCells) {
+  const solver::Case c = solver::load_case(std::string(PLUNGE_SOURCE_DIR) + "/cases/yettou_drop_half.toml");
+  const validation::YettouRun r = validation::run_yettou(c);  // throws DivergenceError if the guard stops it
+  ASSERT_FALSE(std::isnan(r.contact));
+  const validation::YettouErrors e = validation::compare_yettou(r, 8.6, "4 mm");
+  validation::compare_yettou(r, 20, "4 mm, to 20 ms (not checked)");
+  EXPECT_EQ(e.points, 5);
+  EXPECT_LE(e.rms, 0.10);
+  EXPECT_LT(r.worst_outer, 10.0);
+}
+
+namespace {
+
+// The asymmetric wedge (beta_L, beta_R) = (20, 40) deg of the paper's section 3.2.1, 4.6842 kg/m,
+// 5.5 m/s at contact, free in heave and pitch about its keel, 1 mm cells, a fixed step of 2e-5 s
+// to 1.2 ms after contact.
+solver::Case asymmetric_free_case(double pitch_inertia, int max_outer, double outer_tolerance) {
+  std::ostringstream t;
+  t << "[case]\nname = \"asymmetric_free\"\n"
+    << "[grid.x]\nlo = -0.3\nhi = 0.3\nstretch_ratio = 1.1\nmax_spacing = 0.01\n"
+    << "[[grid.x.zones]]\nlo = -0.04\nhi = 0.04\nspacing = 0.001\n"
+    << "[grid.y]\nlo = 0.0\nhi = 0.001\ncells = 1\n"
+    << "[grid.z]\nlo = -0.25\nhi = 0.15\nstretch_ratio = 1.1\nmax_spacing = 0.01\n"
+    << "[[grid.z.zones]]\nlo = -0.012\nhi = 0.004\nspacing = 0.001\n"
+    << "[water]\nlevel = 0.0\n"
+    << "[body]\ntype = \"asymmetric_wedge\"\nbeta_left_deg = 20.0\nbeta_right_deg = 40.0\nheight = 0.06\n"
+    << "mass = 4.6842\ninertia = [1.0, " << pitch_inertia << ", 1.0]\nposition = [0.0, 0.0, 0.001]\n"
+    << "[motion]\nmode = \"free\"\nfree_dofs = [\"heave\", \"pitch\"]\nvelocity = [0.0, 0.0, -5.4982]\n"
+    << "[boundary]\nx_lo = \"velocity_inlet\"\nx_hi = \"velocity_inlet\"\nz_lo = \"velocity_inlet\"\n"
+    << "z_hi = \"pressure_outlet\"\n"
+    << "[time]\nend = 0.0014\ndt = 2e-5\n"
+    << "[solver]\nmax_outer = " << max_outer << "\nouter_tolerance = " << outer_tolerance << "\n";
+  return solver::parse_case(t.str(), "asymmetric_free_case");
+}
+
+struct Motion {
+  std::vector<double> theta, a_z;  // pitch [deg] and heave acceleration per step
+  double added_pitch_inertia = 0;  // the computed S(pitch, pitch) at the end [kg m^2 per metre]
+};
+
+Motion run_motion(const solver::Case& c) {
+  solver::Simulation sim(c);
+  Motion m;
+  std::ostringstream log;
+  sim.run("", log, [&](const solver::Simulation& s, const solver::StepStats&) {
+    const bodies::RigidBody& b = s.body()->rigid_body();
+    m.theta.push_back(bodies::pitch_deg(b.state().attitude));
+    m.a_z.push_back(b.state().acceleration.z());
+    m.added_pitch_inertia = b.fluid_response()(bodies::pitch, bodies::pitch);
+  });
+  return m;
+}
+
+// max |a - b| over max |b|.
+double sup_error(const std::vector<double>& a, const std::vector<double>& b) {
+  double diff = 0, scale = 0;
+  for (size_t n = 0; n < b.size(); ++n) {
+    diff = std::max(diff, std::abs(a[n] - b[n]));
+    scale = std::max(scale, std::abs(b[n]));
+  }
+  return diff / scale;
+}
+
+}  // namespace
+
+TEST(CouplingLong, AsymmetricWedgeLightInPitchMatchesAStronglyCoupledRun) {
+  // A free-surface case with rotation: the pitch inertia, 2.5e-6 kg m^2 per metre, is a tenth of
+  // the added pitch inertia about the keel that the solver computes at the run's end (checked
+  // below, within [1/14, 1/7]), so the pitch passes from heavier to ten times lighter than its
+  // added inertia through the impact, with the heave-pitch cross terms of an asymmetric body.
+  // theta(t) and a_z(t) with the case's outer loop (6 iterations, 1e-3) must be within 2% (of
+  // their largest values) of the same run with max_outer = 50 and outer_tolerance = 1e-5 at the
+  // same dt, the strongly coupled reference (the issue asks 1e-6, which this outer loop does
+  // not reach: it stalls near 2e-5 before contact, and the divergence guard then stops the
+  // reference run at step 3 as it should, 3 steps above 10 x outer_tolerance).
+  const double inertia = 2.5e-6;
+  const Motion loose = run_motion(asymmetric_free_case(inertia, 6, 1e-3));
+  const Motion strong = run_motion(asymmetric_free_case(inertia, 50, 1e-5));
+  ASSERT_EQ(loose.theta.size(), strong.theta.size());
+  const double e_theta = sup_error(loose.theta, strong.theta), e_az = sup_error(loose.a_z, strong.a_z);
+  std::printf("[ coupling ] asymmetric wedge, pitch inertia %.3g kg m^2 (added %.3g at the end, ratio %.1f): final "
+              "theta %.3f deg (strong %.3f), largest a_z %.1f m/s^2; theta error %.2f%%, a_z error %.2f%%\n",
+              inertia, strong.added_pitch_inertia, strong.added_pitch_inertia / inertia, loose.theta.back(),
+              strong.theta.back(), *std::max_element(strong.a_z.begin(), strong.a_z.end()), 100 * e_theta,
+              100 * e_az);
+  EXPECT_GT(strong.added_pitch_inertia / inertia, 7.0);
+  EXPECT_LT(strong.added_pitch_inertia / inertia, 14.0);
+  EXPECT_LT(e_theta, 0.02);
+  EXPECT_LT(e_az, 0.02);
+}
