@@ -20,6 +20,7 @@
 #include "solver/grid.hpp"
 #include "solver/multigrid.hpp"
 #include "solver/pressure_solver.hpp"
+#include "tests/unit/grid_helpers.hpp"
 
 using namespace plunge;
 using namespace plunge::solver;
@@ -28,13 +29,7 @@ namespace {
 
 constexpr int g = Grid::ghosts;
 
-AxisSpec uniform_axis(double lo, double hi, int cells) {
-  AxisSpec a;
-  a.lo = lo;
-  a.hi = hi;
-  a.cells = cells;
-  return a;
-}
+using plunge::testing::uniform_axis;
 
 Grid square_2d(int n) { return Grid(uniform_axis(0, 1, n), uniform_axis(0, 1.0 / n, 1), uniform_axis(0, 1, n)); }
 Grid cube_3d(int n) { return Grid(uniform_axis(0, 1, n), uniform_axis(0, 1, n), uniform_axis(0, 1, n)); }

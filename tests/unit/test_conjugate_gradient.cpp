@@ -19,6 +19,7 @@
 #include "solver/conjugate_gradient.hpp"
 #include "solver/grid.hpp"
 #include "solver/pressure_solver.hpp"
+#include "tests/unit/grid_helpers.hpp"
 
 using namespace plunge;
 using namespace plunge::solver;
@@ -50,13 +51,7 @@ struct NegatedIdentityPreconditioner : IdentityPreconditioner {
   Real precondition(const CgSystem& s) { return -IdentityPreconditioner::precondition(s); }
 };
 
-AxisSpec uniform_axis(double lo, double hi, int cells) {
-  AxisSpec a;
-  a.lo = lo;
-  a.hi = hi;
-  a.cells = cells;
-  return a;
-}
+using plunge::testing::uniform_axis;
 
 // [0, 1]^2 in (x, z), n x n cells, one cell in y.
 Grid square_2d(int n) { return Grid(uniform_axis(0, 1, n), uniform_axis(0, 1.0 / n, 1), uniform_axis(0, 1, n)); }

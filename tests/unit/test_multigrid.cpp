@@ -29,6 +29,7 @@
 #include "solver/grid.hpp"
 #include "solver/multigrid.hpp"
 #include "solver/pressure_solver.hpp"
+#include "tests/unit/grid_helpers.hpp"
 
 using namespace plunge;
 using namespace plunge::solver;
@@ -78,13 +79,7 @@ double host_dot(const IndexBox& box, const HostView3& a, const HostView3& b) {
   return s;
 }
 
-AxisSpec uniform_axis(double lo, double hi, int cells) {
-  AxisSpec a;
-  a.lo = lo;
-  a.hi = hi;
-  a.cells = cells;
-  return a;
-}
+using plunge::testing::uniform_axis;
 
 AxisSpec zoned_axis(double lo, double hi, RefinedZone zone, double ratio) {
   AxisSpec a;
