@@ -5,7 +5,9 @@
 //    (the added mass passes the body's at 16 ms), with no coupling key. Over the measured points
 //    to 8.59 ms the rms difference must be at most 0.10 m/s (the bound), the run must not
 //    be stopped by the guard, and the last outer residual must stay below 10 x outer_tolerance;
-//  - the asymmetric wedge light in pitch against a strongly coupled run (three runs, 9 minutes).
+//  - the asymmetric wedge light in pitch against a strongly coupled run (two runs, 9 minutes);
+//  - the light wedge: the 20-degree free fall at a tenth of its mass on 0.158 mm cells, against
+//    momentum theory until the added mass is 5 times the body's.
 #include "bodies/rigid_body.hpp"
 #include "solver/case.hpp"
 #include "solver/simulation.hpp"
@@ -111,4 +113,60 @@ TEST(CouplingLong, AsymmetricWedgeLightInPitchMatchesAStronglyCoupledRun) {
   EXPECT_LT(strong.added_pitch_inertia / inertia, 14.0);
   EXPECT_LT(e_theta, 0.02);
   EXPECT_LT(e_az, 0.02);
+}
+
+TEST(CouplingLong, LightWedgeFollowsMomentumTheoryPastFiveTimesItsMass) {
+  // The 20-degree free fall of cases/wedge_drop_half.toml at a tenth of its mass (0.46842 kg/m,
+  // 0.23421 on the half domain), gravity off, 5.5 m/s at contact: the added mass, which passes
+  // the body's mass a few hundred microseconds after contact, reaches 5 times it at a keel depth
+  // z5 = tan(beta) sqrt(10 M / (rho pi)) / gamma = 11.1 mm, where the body is down to v0 / 6.
+  // The mesh is the CI case's over the same region with its cells scaled by 1/sqrt(10)
+  // (0.158 mm): a tenth of the mass reaches each added-mass ratio at 1/sqrt(10) of the depth.
+  // Reference: von Karman's momentum theory with the paper's pile-up coefficient at 20 degrees
+  // (eq 1a), v(z) = v0 M / (M + rho pi gamma^2 z^2 / (2 tan^2 beta)), gamma = 1.266, v0 the run's
+  // velocity when the keel reaches the undisturbed level (the air cushion before it is outside
+  // the theory). The bound: within 3% over the whole impact, to z5; no coupling key.
+  solver::Case c = solver::load_case(std::string(PLUNGE_SOURCE_DIR) + "/cases/wedge_drop_half.toml");
+  const double h = 0.0005 / std::sqrt(10.0);
+  c.axis[0].zones.at(0).spacing = h;
+  c.axis[2].zones.at(0).spacing = h;
+  c.axis[2].zones.at(0).lo = -0.013;  // the keel reaches z5 = 11.1 mm
+  c.body.mass = 0.23421;
+  c.fluids.gravity = 0;
+  c.motion.velocity = {0, 0, -5.5};
+  c.time.end = 0.0062;  // contact at 0.18 ms; z5 is reached 5.4 ms later (theory)
+  c.time.dt = 2e-6 / std::sqrt(10.0);
+  c.output.snapshot_interval = 0;
+
+  const double beta = 20 * 3.14159265358979323846 / 180, gamma = 1.266, pi = 3.14159265358979323846;
+  const double mass = 2 * c.body.mass, rho = c.fluids.water_density;
+  const auto added_mass = [&](double z) { return rho * pi * gamma * gamma * z * z / (2 * std::tan(beta) * std::tan(beta)); };
+  double v0 = 0, worst = 0, worst_z = 0, last_z = 0, last_v = 0;
+  double reported_ratio = 0.5;
+  solver::Simulation sim(c);
+  std::ostringstream log;
+  sim.run("", log, [&](const solver::Simulation& s, const solver::StepStats&) {
+    if (std::isnan(s.contact_time())) return;
+    const double v = -s.body()->rigid_body().state().velocity.z();
+    const double z = -s.body()->lowest_point_height();
+    if (v0 == 0) v0 = v;
+    if (z <= 0) return;
+    const double theory = v0 * mass / (mass + added_mass(z));
+    const double error = (v - theory) / theory;
+    if (std::abs(error) > std::abs(worst)) { worst = error; worst_z = z; }
+    if (added_mass(z) / mass >= reported_ratio) {
+      std::printf("[ light wedge ] m_a/M %.2f at z = %.2f mm, t = %.3f ms after contact: v %.4f m/s, theory %.4f, %+.2f%%\n",
+                  added_mass(z) / mass, 1e3 * z, 1e3 * (s.time() - s.contact_time()), v, theory, 100 * error);
+      reported_ratio *= 2;
+    }
+    last_z = z;
+    last_v = v;
+  });
+  std::printf("[ light wedge ] %d x %d cells, %ld steps; v0 %.4f m/s; at the end z = %.2f mm (m_a/M = %.2f), v = %.4f m/s; "
+              "largest difference from theory %+.2f%% at z = %.2f mm\n",
+              sim.grid().cells(0), sim.grid().cells(2), sim.step(), v0, 1e3 * last_z, added_mass(last_z) / mass, last_v,
+              100 * worst, 1e3 * worst_z);
+  EXPECT_NEAR(v0, 5.5, 0.02);
+  EXPECT_GE(added_mass(last_z) / mass, 5.0);
+  EXPECT_LT(std::abs(worst), 0.03);
 }
