@@ -289,6 +289,27 @@ void RigidBody::advance(const Eigen::Vector3d& force1, const Eigen::Vector3d& mo
   has_trial_ = true;
 }
 
+RigidBodyMemory RigidBody::memory() const {
+  RigidBodyMemory m;
+  m.state = state_;
+  m.velocity_before = history_.velocity;
+  m.angular_velocity_before = history_.angular_velocity;
+  m.dt_before = history_.dt;
+  m.steps = history_.steps;
+  m.response = response_;
+  return m;
+}
+
+void RigidBody::restore(const RigidBodyMemory& m) {
+  state_ = m.state;
+  history_.velocity = m.velocity_before;
+  history_.angular_velocity = m.angular_velocity_before;
+  history_.dt = m.dt_before;
+  history_.steps = m.steps;
+  response_ = m.response;
+  has_trial_ = false;
+}
+
 Eigen::Matrix<double, 6, 6> RigidBody::added_mass_matrix() const {
   bool override = false;
   for (double m : settings_.added_mass) override = override || m > 0;

@@ -89,6 +89,20 @@ struct RigidBodyState {
   Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();  // dw/dt, body axes (eq 12)
 };
 
+// Everything the next step of a RigidBody reads besides its settings: what a checkpoint holds
+// to restart a run bit for bit (docs/bodies.md, section 5).
+struct RigidBodyMemory {
+  RigidBodyState state;  // committed, at time t
+  // The BDF2 derivative's level before the committed one: v and w at t - dt, that step's dt, and
+  // the steps committed (0: the next step is backward Euler).
+  Eigen::Vector3d velocity_before = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity_before = Eigen::Vector3d::Zero();
+  double dt_before = 0;
+  long steps = 0;
+  // The fluid's added-mass matrix of the last step (the next predictor solves with it).
+  Eigen::Matrix<double, 6, 6> response = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
 // Attitude of a body pitched nose-up by pitch_deg: a rotation by -pitch about +y.
 Eigen::Quaterniond pitch_attitude(double pitch_deg);
 // Nose-up pitch [deg] of an attitude: asin of the z component of the body x axis.
@@ -139,6 +153,11 @@ class RigidBody {
   const Eigen::Matrix<double, 6, 6>& fluid_response() const { return response_; }
   // The S the update uses: diag(added_mass) when any is set, else fluid_response().
   Eigen::Matrix<double, 6, 6> added_mass_matrix() const;
+
+  // The committed state with the step history and the fluid response (for a checkpoint), and its
+  // restoration; restore() drops any trial.
+  RigidBodyMemory memory() const;
+  void restore(const RigidBodyMemory& m);
 
   // Fixed-point iterations of the last rotation update.
   int rotation_iterations() const { return rotation_iterations_; }

@@ -24,6 +24,8 @@ class BodyMotion : public BodyCoupling {
   const bodies::CutCellGeometry& geometry() const { return geometry_; }
   EmbeddedBody embedded() const;
   const bodies::RigidBody& rigid_body() const { return *body_; }
+  // A checkpoint's body state (bodies::RigidBodyMemory), for a restart.
+  void restore(const bodies::RigidBodyMemory& m) { body_->restore(m); }
 
   // BodyCoupling
   void predict(double dt) override;
@@ -56,7 +58,6 @@ class BodyMotion : public BodyCoupling {
   Eigen::Quaterniond attitude0_;  // body attitude at t = 0 (body axes -> grid axes)
   Real com_grid_[3];
   double span_ = 1;
-  bool has_trial_ = false;
   Eigen::Vector3d last_acceleration_ = Eigen::Vector3d::Zero();
   std::vector<std::array<double, 3>> surface_points_;  // centroids of the surface, grid frame
   std::vector<std::string> probe_names_;

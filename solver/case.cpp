@@ -2,9 +2,12 @@
 
 #include "solver/toml_tree.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -269,6 +272,7 @@ Case parse_case(const std::string& text, const std::string& source) {
   }
   Case c;
   c.source = source;
+  c.text = text;
   TableReader top(&root, "", source, 1);
 
   {
@@ -464,6 +468,64 @@ Case parse_case(const std::string& text, const std::string& source) {
   }
   top.finish();
   return c;
+}
+
+namespace {
+// Every leaf of a TOML tree as "path" -> value text.
+void flatten(const TomlNode& node, const std::string& path, std::map<std::string, std::string>& out) {
+  char buf[40];
+  switch (node.type) {
+    case TomlNode::Type::table:
+      for (size_t n = 0; n < node.keys.size(); ++n)
+        flatten(node.items[n], path.empty() ? node.keys[n] : path + "." + node.keys[n], out);
+      return;
+    case TomlNode::Type::array:
+      for (size_t n = 0; n < node.items.size(); ++n) flatten(node.items[n], path + "[" + std::to_string(n) + "]", out);
+      if (node.items.empty()) out[path] = "[]";
+      return;
+    case TomlNode::Type::integer:
+    case TomlNode::Type::floating_point:
+      std::snprintf(buf, sizeof buf, "%.17g", node.number);
+      out[path] = buf;
+      return;
+    case TomlNode::Type::boolean: out[path] = node.boolean ? "true" : "false"; return;
+    default: out[path] = "\"" + node.text + "\""; return;
+  }
+}
+
+std::map<std::string, std::string> flat_case(const std::string& text, const std::string& source) {
+  std::map<std::string, std::string> out;
+  try {
+    flatten(parse_toml(text, source), "", out);
+  } catch (const TomlSyntaxError& e) {
+    throw CaseError(source + ":" + std::to_string(e.line) + ": " + e.what());
+  }
+  return out;
+}
+}  // namespace
+
+double checkpoint_interval(const Output& output, double end_time) {
+  if (output.checkpoint_interval >= 0) return output.checkpoint_interval;
+  return output.snapshot_interval > 0 ? output.snapshot_interval : end_time / 10;
+}
+
+std::vector<std::string> changed_case_keys(const std::string& before, const std::string& after, const std::string& source,
+                                           bool all) {
+  const std::map<std::string, std::string> a = flat_case(before, source + " (the checkpoint's case)");
+  const std::map<std::string, std::string> b = flat_case(after, source);
+  const auto may_change = [all](const std::string& key) {
+    if (all) return false;
+    return key == "time.end" || key == "time.max_steps" || key.rfind("output.", 0) == 0;
+  };
+  std::vector<std::string> changed;
+  for (const auto& [key, value] : a) {
+    const auto it = b.find(key);
+    if ((it == b.end() || it->second != value) && !may_change(key)) changed.push_back(key);
+  }
+  for (const auto& [key, value] : b)
+    if (a.find(key) == a.end() && !may_change(key)) changed.push_back(key);
+  std::sort(changed.begin(), changed.end());
+  return changed;
 }
 
 Case load_case(const std::string& path) {

@@ -144,14 +144,20 @@ struct Output {
   std::string dir;                // default runs/<case name>
   double snapshot_interval = 0;   // s; 0: first and last only
   long history_interval = 1;      // steps
-  double checkpoint_interval = 0; // s; 0: at the end only
+  // s; 0: at the end only; unset (negative): every snapshot_interval, or a tenth of the run
+  // without snapshots (a killed run can restart: `plunge run --restart`). Also at the end.
+  double checkpoint_interval = -1;
   bool inertial_frame = true;     // also write an XDMF series in inertial coordinates
 };
+
+// The checkpoint interval a run uses [s] (Output::checkpoint_interval resolved; 0: end only).
+double checkpoint_interval(const Output& output, double end_time);
 
 struct Case {
   std::string name = "case";
   std::string description;
   std::string source;  // file the case came from (for messages)
+  std::string text;    // the TOML text it was read from (a checkpoint keeps it)
   AxisSpec axis[3];
   Fluids fluids;
   Water water;
@@ -166,5 +172,12 @@ struct Case {
 // Parses a case. `source_name` is used in messages. Throws CaseError naming file:line and key.
 Case parse_case(const std::string& toml_text, const std::string& source_name);
 Case load_case(const std::string& path);
+
+// The keys whose values differ between two case texts ("time.dt", "grid.x.zones[0].spacing"; a
+// key present in one only counts), leaving out those a restart may change: [time] end and
+// max_steps, and everything in [output] (listed too with `all`). Values compare as read (1e-3
+// and 0.001 are equal). Throws CaseError naming `source` when a text does not parse.
+std::vector<std::string> changed_case_keys(const std::string& before, const std::string& after, const std::string& source,
+                                           bool all = false);
 
 }  // namespace plunge::solver

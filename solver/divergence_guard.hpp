@@ -29,6 +29,13 @@ struct GuardSample {
   double acceleration = 0;         // the body's, |dv/dt| + |dw/dt| times its radius of gyration [m/s^2]
 };
 
+// The guard's streaks: part of a checkpoint, so that a restarted run stops where the
+// uninterrupted one would.
+struct GuardState {
+  int high_residual = 0, unconverged_pressure = 0, growth = 0, at_dt_min = 0;
+  double last_acceleration = 0;
+};
+
 class DivergenceGuard {
  public:
   static constexpr int residual_steps = 3;  // outer residual above 10 x outer_tolerance
@@ -41,10 +48,12 @@ class DivergenceGuard {
   // "Courant number: ..."), else an empty string.
   std::string check(const GuardSample& s);
 
+  const GuardState& state() const { return state_; }
+  void restore(const GuardState& s) { state_ = s; }
+
  private:
   GuardLimits limits_;
-  int high_residual_ = 0, unconverged_pressure_ = 0, growth_ = 0, at_dt_min_ = 0;
-  double last_acceleration_ = 0;
+  GuardState state_;
 };
 
 }  // namespace plunge::solver

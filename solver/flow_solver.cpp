@@ -248,8 +248,7 @@ void FlowSolver::update_fluid_response(const kernels::PoissonOperator& op, StepS
       unit.velocity[b] = com[c];   // -(e_a x r_c)_b = r_c[c]
       unit.velocity[c] = -com[b];  // -(e_a x r_c)_c = -r_c[b]
     }
-    CellField& phi = response_potential_[j];
-    if (!phi.data()) phi = grid_.make_cell_field("flow::response_potential");
+    const CellField& phi = response_potential_storage(j);
     Kokkos::deep_copy(work_.rhs, 0.0);
     kernels::add_embedded_surface_flux(body_.count, body_.cells, body_.area_vector, body_.centroid, unit, 1.0,
                                        work_.rhs);
@@ -271,6 +270,12 @@ void FlowSolver::update_fluid_response(const kernels::PoissonOperator& op, StepS
     }
   }
   coupling_->set_fluid_response(response);
+}
+
+const CellField& FlowSolver::response_potential_storage(int j) {
+  CellField& phi = response_potential_[j];
+  if (!phi.data()) phi = grid_.make_cell_field("flow::response_potential");
+  return phi;
 }
 
 bool FlowSolver::prepare_outlets() {

@@ -129,6 +129,17 @@ class FlowSolver {
   // The solve that set up the flow around a moving body at t = 0 (iterations 0 without a body).
   const PressureSolveStats& initial_projection_stats() const { return initial_projection_; }
 
+  // What one step hands the next besides the FlowFields, which a checkpoint holds so that a
+  // restart goes on bit for bit: the pressure the outlets held, the mesh motion of the last
+  // pressure correction (the next VOF step fluxes with it), and the fluid-response potentials
+  // (the next step's first guesses; empty where unused). The views share the solver's storage.
+  const FaceField& outlet_pressure_held() const { return outlets_.held; }
+  const Frame& continuity_frame() const { return continuity_frame_; }
+  void set_continuity_frame(const Frame& frame) { continuity_frame_ = frame; }
+  const CellField& response_potential(int j) const { return response_potential_[j]; }
+  // The potential of unit motion j, allocated (zero) where absent.
+  const CellField& response_potential_storage(int j);
+
   // The phases of step(), public so that each can be read (and tested) on its own.
   // 1. The body's motion over the step from the last loads, and the mesh's with it: the
   //    end-of-step frame, pose and gravity direction.

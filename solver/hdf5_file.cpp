@@ -1,7 +1,11 @@
 #include "solver/hdf5_file.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace plunge::solver::h5 {
 
@@ -123,8 +127,42 @@ std::string read_string_attribute(hid_t object, const std::string& name) {
   return std::string(s.c_str());
 }
 
+void sync_file(const std::string& path) {
+  // fsync through a fresh descriptor: it flushes the file's pages whoever wrote them.
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw std::runtime_error("cannot open " + path + " to sync it");
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error("cannot sync " + path + " to disk");
+}
+
 void rename_into_place(const std::string& tmp, const std::string& path) {
+  // The data reaches the disk before the name does, and the new name before the caller goes
+  // on: after a crash the path holds the old file or the new one, whole.
+  sync_file(tmp);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename " + tmp + " to " + path);
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  sync_file(dir.empty() ? std::string(".") : dir.string());
+}
+
+void write_text(hid_t parent, const std::string& name, const std::string& text) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+  H5Tset_size(type, text.size() + 1);
+  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "dataspace for " + name);
+  Handle set(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+             "cannot create dataset " + name);
+  if (H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()) < 0) fail("cannot write " + name);
+}
+
+std::string read_text(hid_t parent, const std::string& name) {
+  if (!exists(parent, name)) fail("dataset " + name + " is missing");
+  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "cannot open dataset " + name);
+  Handle type(H5Dget_type(set), H5Tclose, "dataset type");
+  if (H5Tget_class(type) != H5T_STRING) fail("dataset " + name + " is not text");
+  std::string s(H5Tget_size(type), '\0');
+  if (H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0) fail("cannot read " + name);
+  return std::string(s.c_str());
 }
 
 }  // namespace plunge::solver::h5

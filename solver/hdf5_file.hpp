@@ -42,19 +42,27 @@ void write_attribute(hid_t object, const std::string& name, const std::string& v
 std::vector<double> read_attribute(hid_t object, const std::string& name);
 std::string read_string_attribute(hid_t object, const std::string& name);
 
+// Text as a scalar string dataset (no size limit, unlike an attribute's 64 KiB).
+void write_text(hid_t parent, const std::string& name, const std::string& text);
+std::string read_text(hid_t parent, const std::string& name);
+
 // Writes through `write` into path + ".tmp", then renames it over path, so that a reader (or a
-// crash) never sees a half-written file.
+// crash) never sees a half-written file: the temporary is synced to disk before the rename and
+// the folder after it. `before_rename` (optional) runs between the two: the restart tests kill
+// the process there.
 template <class F>
-void write_atomically(const std::string& path, F&& write);
+void write_atomically(const std::string& path, F&& write, void (*before_rename)() = nullptr);
 void rename_into_place(const std::string& tmp, const std::string& path);
+void sync_file(const std::string& path);  // fsync of a file or folder; throws naming it
 
 template <class F>
-void write_atomically(const std::string& path, F&& write) {
+void write_atomically(const std::string& path, F&& write, void (*before_rename)()) {
   const std::string tmp = path + ".tmp";
   {
     Handle file = create_file(tmp);
     write(file.get());
   }
+  if (before_rename) before_rename();
   rename_into_place(tmp, path);
 }
 

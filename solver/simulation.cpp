@@ -4,9 +4,12 @@
 #include "kernels/projection.hpp"
 #include "kernels/vof.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -216,9 +219,108 @@ HistoryRow Simulation::history_row(const StepStats& st, double dt, double volume
   return row;
 }
 
-void Simulation::run(const std::string& run_dir, std::ostream& log, const Observer& observer) {
+namespace {
+// Test hooks of the restart tests (tests/unit/test_restart.cpp), which need a kill at a known
+// point: the process kills itself with SIGKILL once step PLUNGE_TEST_KILL_AFTER_STEP has written
+// its output, or inside the checkpoint write of step PLUNGE_TEST_KILL_IN_CHECKPOINT (its
+// temporary file complete, not yet renamed). Unset: never.
+long test_kill_step(const char* name) {
+  const char* v = std::getenv(name);
+  return v && *v ? std::atol(v) : -1;
+}
+void kill_self() { std::raise(SIGKILL); }
+
+std::string joined(const std::vector<std::string>& keys) {
+  std::string out;
+  for (size_t n = 0; n < keys.size(); ++n) out += (n ? ", " : "") + keys[n];
+  return out;
+}
+
+const char* outlet_held_name = "outlet_pressure_held";
+std::string response_name(int j) { return "response_potential_" + std::to_string(j); }
+}  // namespace
+
+CheckpointMeta Simulation::checkpoint_meta(const History* history, const SnapshotWriter* snapshots) const {
+  CheckpointMeta m;
+  m.time = time_;
+  m.step = step_;
+  m.dt = loop_.dt;
+  m.pose = pose_;
+  m.loop = loop_;
+  m.contact_time = contact_time_;
+  m.case_text = case_.text;
+  m.continuity_frame = flow_->continuity_frame();
+  m.extra_faces.push_back({outlet_held_name, flow_->outlet_pressure_held(), "Pa"});
+  for (int j = 0; j < 6; ++j)
+    if (flow_->response_potential(j).data()) m.extra_cells.push_back({response_name(j), flow_->response_potential(j), "-"});
+  if (body_) {
+    m.has_body = true;
+    m.body = body_->rigid_body().memory();
+  }
+  if (history) {
+    m.history_columns = history->columns();
+    m.history_rows = history->row_values();
+  }
+  if (snapshots) m.snapshots = snapshots->entries();
+  return m;
+}
+
+void Simulation::write_checkpoint_file(const std::string& run_dir, const History* history,
+                                       const SnapshotWriter* snapshots) const {
+  // The history's files first: after a crash the checkpoint never holds rows the CSV lacks.
+  if (history) {
+    history->sync();
+    history->write_hdf5();
+  }
+  const bool kill = step_ == test_kill_step("PLUNGE_TEST_KILL_IN_CHECKPOINT");
+  write_checkpoint((fs::path(run_dir) / "checkpoint.h5").string(), grid_, fields_, checkpoint_meta(history, snapshots),
+                   kill ? &kill_self : nullptr);
+}
+
+CheckpointMeta Simulation::restore(const std::string& run_dir) {
+  const std::string path = (fs::path(run_dir) / "checkpoint.h5").string();
+  if (!fs::exists(path))
+    throw std::runtime_error(path + ": no checkpoint to restart from (a run writes one every checkpoint_interval)");
+  std::vector<FlowFields::NamedCell> cells;
+  if (body_) {
+    const std::array<bool, 6> motions = body_->response_motions(grid_.is_2d());
+    for (int j = 0; j < 6; ++j)
+      if (motions[j]) cells.push_back({response_name(j), flow_->response_potential_storage(j), "-"});
+  }
+  const std::vector<FlowFields::NamedFace> faces{{outlet_held_name, flow_->outlet_pressure_held(), "Pa"}};
+  // The case first: a changed grid would otherwise be reported as a mismatched field.
+  const std::vector<std::string> changed = changed_case_keys(checkpoint_case_text(path), case_.text, case_.source);
+  if (!changed.empty())
+    throw std::runtime_error(case_.source + ": cannot restart from " + path + ": the case differs from the one it was "
+                             "written with in " + joined(changed) +
+                             " (a restart may change only [time] end and max_steps, and [output])");
+  CheckpointMeta m = read_checkpoint(path, grid_, fields_, cells, faces);
+  if (m.has_body != bool(body_)) throw std::runtime_error(path + ": the checkpoint's body does not match the case's");
+  time_ = m.time;
+  step_ = m.step;
+  pose_ = m.pose;
+  loop_ = m.loop;
+  contact_time_ = m.contact_time;
+  flow_->set_continuity_frame(m.continuity_frame);
+  if (body_) body_->restore(m.body);
+  // Output keys or the end time may have changed: an output schedule that the old case set
+  // goes on; one that the new case sets starts at the next multiple of its interval.
+  const std::vector<std::string> all = changed_case_keys(m.case_text, case_.text, case_.source, true);
+  if (std::find_if(all.begin(), all.end(), [](const std::string& k) { return k.rfind("output.", 0) == 0 || k == "time.end"; }) !=
+      all.end()) {
+    const auto next = [&](double interval) {
+      return interval > 0 ? (std::floor(time_ / interval * (1 + 1e-12)) + 1) * interval : case_.time.end * 2;
+    };
+    loop_.next_snapshot = next(case_.output.snapshot_interval);
+    loop_.next_checkpoint = next(checkpoint_interval(case_.output, case_.time.end));
+  }
+  return m;
+}
+
+void Simulation::run(const std::string& run_dir, std::ostream& log, const Observer& observer, bool restart) {
   const auto start = std::chrono::steady_clock::now();
   const bool write = !run_dir.empty();
+  if (restart && !write) throw std::logic_error("Simulation::run: a restart needs the run folder");
   const TimeControl& tc = case_.time;
   log << "plunge: case " << case_.name << " (" << case_.source << ")\n"
       << "  grid " << grid_.cells(0) << " x " << grid_.cells(1) << " x " << grid_.cells(2) << " = "
@@ -227,6 +329,14 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
       << grid_.nodes(1).front() << ", " << grid_.nodes(1).back() << "] x [" << grid_.nodes(2).front() << ", "
       << grid_.nodes(2).back() << "] m, end time " << tc.end << " s\n"
       << "  Kokkos " << ExecSpace::name() << ", concurrency " << ExecSpace().concurrency() << "\n";
+  if (restart && !fs::exists(fs::path(run_dir) / "checkpoint.h5"))
+    throw std::runtime_error((fs::path(run_dir) / "checkpoint.h5").string() +
+                             ": no checkpoint to restart from (a run writes one every checkpoint_interval)");
+  std::unique_ptr<RunLock> lock;
+  if (write) {
+    fs::create_directories(run_dir);
+    lock = std::make_unique<RunLock>(run_dir);
+  }
   initialise();
   const double volume0 = water_volume();
 
@@ -236,33 +346,53 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
         << " solid, " << geo.small_cells << " small; volume " << geo.body_volume / body_->span()
         << (grid_.is_2d() ? " m^2" : " m^3") << "; motion " << to_string(case_.motion.mode) << "\n";
     const PressureSolveStats& ip = flow_->initial_projection_stats();
-    log << "  initial flow around the moving body: one projection, " << ip.iterations << " pressure iterations, residual "
-        << ip.relative_residual << (ip.converged ? "" : " (NOT converged)") << "\n";
+    if (!restart)
+      log << "  initial flow around the moving body: one projection, " << ip.iterations
+          << " pressure iterations, residual " << ip.relative_residual << (ip.converged ? "" : " (NOT converged)") << "\n";
   }
+  const double checkpoint_every = checkpoint_interval(case_.output, tc.end);
   std::unique_ptr<History> history;
   std::unique_ptr<SnapshotWriter> snapshots;
-  if (write) {
-    fs::create_directories(run_dir);
-    history = std::make_unique<History>(run_dir);
-    history->append(history_row(StepStats(), 0, volume0));
+  if (restart) {
+    const CheckpointMeta m = restore(run_dir);
+    const int removed = remove_output_after(run_dir, step_);
+    history = std::make_unique<History>(run_dir, m.history_columns, m.history_rows);
     history->write_hdf5();
     snapshots = std::make_unique<SnapshotWriter>(run_dir, case_.output.inertial_frame);
-    snapshots->write(grid_, fields_, time_, step_, pose_);
+    snapshots->restore(grid_, fields_, m.snapshots);
+    log << "  restarted from " << (fs::path(run_dir) / "checkpoint.h5").string() << " at step " << step_ << ", t = "
+        << time_ << " s (" << history->rows() << " history rows, " << m.snapshots.size() << " snapshots"
+        << (removed ? ", " + std::to_string(removed) + " files written after it removed" : "") << ")\n";
+  } else {
+    loop_ = LoopState();
+    loop_.dt = loop_.dt_previous = tc.dt;
+    loop_.next_snapshot = case_.output.snapshot_interval > 0 ? case_.output.snapshot_interval : tc.end * 2;
+    loop_.next_checkpoint = checkpoint_every > 0 ? checkpoint_every : tc.end * 2;
+    if (write) {
+      const int removed = remove_earlier_output(run_dir);
+      if (removed) log << "  removed " << removed << " files of an earlier run in " << run_dir << "\n";
+      history = std::make_unique<History>(run_dir);
+      history->append(history_row(StepStats(), 0, volume0));
+      history->write_hdf5();
+      snapshots = std::make_unique<SnapshotWriter>(run_dir, case_.output.inertial_frame);
+      snapshots->write(grid_, fields_, time_, step_, pose_);
+    }
   }
-  const std::string checkpoint = write ? (fs::path(run_dir) / "checkpoint.h5").string() : "";
-  double next_snapshot = case_.output.snapshot_interval > 0 ? case_.output.snapshot_interval : tc.end * 2;
-  double next_checkpoint = case_.output.checkpoint_interval > 0 ? case_.output.checkpoint_interval : tc.end * 2;
+  const long kill_after = test_kill_step("PLUNGE_TEST_KILL_AFTER_STEP");
 
   DivergenceGuard guard(guard_limits());
-  double dt = tc.dt, dt_previous = tc.dt;
+  guard.restore(loop_.guard);
+  double& dt = loop_.dt;
   auto last_print = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  const double time_at_start = time_;
+  const long step_at_start = step_;
   StepStats st;
   const double t_eps = 1e-12 * tc.end;
   while (time_ < tc.end - t_eps && (tc.max_steps == 0 || step_ < tc.max_steps)) {
     if (step_ > 0) dt = next_dt(dt);
     dt = std::min(dt, tc.end - time_);
     const auto step_start = std::chrono::steady_clock::now();
-    st = flow_->step(dt, dt_previous, step_ == 0);
+    st = flow_->step(dt, loop_.dt_previous, step_ == 0);
     Kokkos::fence();
     st.step_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - step_start).count();
     const double t_new = time_ + dt;
@@ -272,6 +402,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
     // with non-finite fields or a runaway Courant number is written; a finite step that ends a
     // symptom's streak is kept, written, and then stops the run.
     std::string cause = guard.check(guard_sample(st, dt, t_new));
+    loop_.guard = guard.state();
     const std::string bad = non_finite_field(grid_, fields_);
     std::ostringstream state;
     if (!bad.empty())
@@ -293,7 +424,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
     }
     time_ = t_new;
     ++step_;
-    dt_previous = dt;
+    loop_.dt_previous = dt;
     if (body_) pose_ = body_->grid_pose();
     if (body_ && std::isnan(contact_time_) && body_->lowest_point_height() <= 0) {  // NaN without a body: never
       contact_time_ = time_;
@@ -306,32 +437,35 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
       history->append(history_row(st, dt, volume));
     }
     if (!cause.empty()) {
-      // The step is finite: its fields are the last good ones, written before the stop.
+      // The step is finite: its fields are the last good ones, written (with a checkpoint of
+      // them) before the stop.
       if (history) {
         if (step_ % case_.output.history_interval != 0) history->append(history_row(st, dt, volume));
         history->write_hdf5();
       }
       if (snapshots) snapshots->write(grid_, fields_, time_, step_, pose_);
+      if (write) write_checkpoint_file(run_dir, history.get(), snapshots.get());
       std::ostringstream msg;
       msg << "run stopped at step " << step_ << ", t = " << time_ << " s (dt = " << dt << " s): " << cause
-          << (write ? "; the history and the fields of this step are in " + run_dir : "");
+          << (write ? "; the history, the fields and a checkpoint of this step are in " + run_dir : "");
       throw DivergenceError(msg.str());
     }
     const bool last = !(time_ < tc.end - t_eps) || (tc.max_steps > 0 && step_ >= tc.max_steps);
-    if (snapshots && (time_ >= next_snapshot - t_eps || last)) {
+    if (snapshots && (time_ >= loop_.next_snapshot - t_eps || last)) {
       snapshots->write(grid_, fields_, time_, step_, pose_);
       history->write_hdf5();
-      while (next_snapshot <= time_ + t_eps) next_snapshot += case_.output.snapshot_interval;
+      while (loop_.next_snapshot <= time_ + t_eps) loop_.next_snapshot += case_.output.snapshot_interval;
     }
-    if (write && (time_ >= next_checkpoint - t_eps || last)) {
-      write_checkpoint(checkpoint, grid_, fields_, {time_, step_, dt, pose_});
-      while (next_checkpoint <= time_ + t_eps) next_checkpoint += case_.output.checkpoint_interval;
+    if (write && (time_ >= loop_.next_checkpoint - t_eps || last)) {
+      while (loop_.next_checkpoint <= time_ + t_eps) loop_.next_checkpoint += checkpoint_every;
+      write_checkpoint_file(run_dir, history.get(), snapshots.get());
     }
+    if (step_ == kill_after) kill_self();
     const auto now = std::chrono::steady_clock::now();
     if (now - last_print > std::chrono::seconds(2) || last) {
       last_print = now;
       const double wall = std::chrono::duration<double>(now - start).count();
-      const double eta = wall / time_ * (tc.end - time_);
+      const double eta = wall / (time_ - time_at_start) * (tc.end - time_);
       char line[320];
       std::snprintf(line, sizeof line,
                     "  step %6ld  t %.5e s  dt %.3e s  Co %.3f  Co_if %.3f (%d sub)  outer %d (%.1e)  p_iter %d  "
@@ -347,7 +481,8 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (history) history->write_hdf5();
   log << "  done: " << step_ << " steps to t = " << time_ << " s in " << std::setprecision(3) << wall << " s wall, "
-      << std::setprecision(3) << double(grid_.interior_cells()) * step_ / std::max(wall, 1e-9) << " cell updates/s\n";
+      << std::setprecision(3) << double(grid_.interior_cells()) * (step_ - step_at_start) / std::max(wall, 1e-9)
+      << " cell updates/s\n";
   if (write) log << "  output in " << run_dir << ": fields.xmf (ParaView), history.csv, history.h5, checkpoint.h5\n";
 }
 

@@ -45,11 +45,21 @@ class Simulation {
 
   using Observer = std::function<void(const Simulation&, const StepStats&)>;
   // Runs the case to its end time. Output goes into `run_dir` (nothing is written when it is
-  // empty); progress lines go to `log`; `observer` (optional) is called after every step.
-  // Throws DivergenceError when the run diverges, after writing the history so far.
-  void run(const std::string& run_dir, std::ostream& log, const Observer& observer = {});
+  // empty; an earlier run's files there are removed first); progress lines go to `log`;
+  // `observer` (optional) is called after every step. With `restart`, the run goes on from
+  // run_dir/checkpoint.h5 instead (bit for bit at the same thread count): the case must be the
+  // checkpoint's but for [time] end, max_steps and [output]. Throws DivergenceError when the run
+  // diverges, after writing the history so far; std::runtime_error for a checkpoint it cannot
+  // restart from.
+  void run(const std::string& run_dir, std::ostream& log, const Observer& observer = {}, bool restart = false);
+
+  // What a checkpoint holds besides the flow fields (solver/output.hpp), for this state.
+  CheckpointMeta checkpoint_meta(const History* history, const SnapshotWriter* snapshots) const;
 
  private:
+  // Reads run_dir/checkpoint.h5 into this initialised run; returns its metadata.
+  CheckpointMeta restore(const std::string& run_dir);
+  void write_checkpoint_file(const std::string& run_dir, const History* history, const SnapshotWriter* snapshots) const;
   double next_dt(double dt) const;
   GuardLimits guard_limits() const;
   // The guard's view of the step just computed (step_ + 1, ending at t_new).
@@ -66,6 +76,7 @@ class Simulation {
   Pose pose_;
   double time_ = 0;
   long step_ = 0;
+  LoopState loop_;
 };
 
 }  // namespace plunge::solver
