@@ -260,6 +260,18 @@ RunHistory read_history(const std::string& path) {
   if (fs::is_directory(path, ec)) {
     const fs::path h5 = fs::path(path) / "history.h5";
     const fs::path csv = fs::path(path) / "history.csv";
+    // history.csv is flushed at every row, history.h5 rewritten at snapshots and checkpoints: a
+    // killed run's CSV is ahead. The HDF5 file (full precision) wins unless the CSV has more rows.
+    if (fs::exists(h5) && fs::exists(csv)) {
+      RunHistory from_h5 = history_from_columns(read_columns_h5(h5.string()));
+      try {
+        RunHistory from_csv = history_from_columns(read_columns_csv(csv.string()));
+        if (from_csv.t.size() > from_h5.t.size()) return from_csv;
+      } catch (const std::exception&) {
+        // A CSV that does not read is not the one to prefer: the HDF5 file did.
+      }
+      return from_h5;
+    }
     if (fs::exists(h5)) return history_from_columns(read_columns_h5(h5.string()));
     if (fs::exists(csv)) return history_from_columns(read_columns_csv(csv.string()));
     throw std::runtime_error(path + ": run directory without history.h5 or history.csv");

@@ -177,7 +177,7 @@ TEST(AnalyzeCli, WritesCsvAndPngFiles) {
 TEST(AnalyzeCli, ReadsHdf5History) {
   // history.h5 written with the HDF5 C API (fixed- and variable-length unit strings) must read
   // back to the same doubles as the history it was made from (exact: binary doubles), and a
-  // run directory with both files reads the .h5.
+  // run directory with both files reads the .h5 (unless the CSV holds more rows: next test).
   ScratchDir dir("analyze_h5");
   SyntheticWedge w;
   const RunHistory h = make_history(w);
@@ -200,6 +200,26 @@ TEST(AnalyzeCli, ReadsHdf5History) {
     EXPECT_EQ(g.theta, h.theta);
     EXPECT_TRUE(g.wy_dot.empty());
   }
+}
+
+TEST(AnalyzeCli, AKilledRunsLongerCsvWinsOverItsHdf5) {
+  // A killed run: history.csv (flushed every row) holds more rows than history.h5 (rewritten at
+  // snapshots and checkpoints). The run directory reads as the CSV's rows.
+  ScratchDir dir("analyze_killed");
+  SyntheticWedge w;
+  const RunHistory h = make_history(w);
+  RunHistory first = h;
+  const std::size_t n = 5;
+  for (auto* v : {&first.t, &first.x, &first.z, &first.theta, &first.vx, &first.vz, &first.ax, &first.az, &first.wy_dot,
+                  &first.z_low})
+    if (v->size() > n) v->resize(n);
+  const std::string run = dir / "killed";
+  fs::create_directories(run);
+  write_h5_history(first, run + "/history.h5", false);
+  write_history_csv(h, run + "/history.csv");
+  const RunHistory g = read_history(run);
+  EXPECT_EQ(g.t.size(), h.t.size());
+  EXPECT_NE(g.source.find("history.csv"), std::string::npos) << g.source;
 }
 
 TEST(AnalyzeCli, CsvColumnsMatchByNameBeforeTheUnit) {
