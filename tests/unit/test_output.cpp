@@ -239,3 +239,46 @@ TEST(Output, HistoryIsFlushedAsCsvAndWrittenAsHdf5) {
   EXPECT_EQ(h5::read_string_attribute(set, "unit"), "m/s2");
   fs::remove_all(dir);
 }
+
+TEST(Output, ARunLockKeepsASecondRunOut) {
+  const fs::path dir = fresh_dir("lock");
+  {
+    RunLock first(dir.string());
+    try {
+      RunLock second(dir.string());
+      ADD_FAILURE() << "a second lock on a locked run folder was granted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("another plunge run is writing in this folder"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(RunLock again(dir.string()));  // the first one's end released it
+  fs::remove_all(dir);
+}
+
+TEST(Output, AnEarlierRunsFilesAreRemovedAndOnlyThose) {
+  // plunge's own names go (a symbolic link among them is removed, not its target); other files stay.
+  const fs::path dir = fresh_dir("earlier");
+  fs::create_directories(dir / "fields");
+  const fs::path target = dir.parent_path() / ("plunge_link_target_" + std::to_string(::getpid()));
+  std::ofstream(target) << "keep me";
+  for (const char* f : {"history.csv", "checkpoint.h5", "fields.xmf", "checkpoint.h5.tmp", "notes.txt"})
+    std::ofstream(dir / f) << "x";
+  for (const char* f : {"snap_000000.h5", "snap_000120.h5", "snap_000120.h5.tmp", "snap_final.h5"})
+    std::ofstream(dir / "fields" / f) << "x";
+  fs::create_symlink(target, dir / "history.h5");
+  EXPECT_EQ(remove_earlier_output(dir.string()), 8);
+  EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+  EXPECT_TRUE(fs::exists(dir / "fields" / "snap_final.h5"));
+  EXPECT_FALSE(fs::exists(dir / "fields" / "snap_000120.h5"));
+  EXPECT_FALSE(fs::is_symlink(dir / "history.h5"));
+  std::ifstream kept(target);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(kept)), std::istreambuf_iterator<char>()), "keep me");
+  // After a restart from step 60: what was written after it goes, what came before stays.
+  for (const char* f : {"snap_000000.h5", "snap_000060.h5", "snap_000090.h5"}) std::ofstream(dir / "fields" / f) << "x";
+  std::ofstream(dir / "checkpoint.h5.tmp") << "x";
+  EXPECT_EQ(remove_output_after(dir.string(), 60), 2);
+  EXPECT_TRUE(fs::exists(dir / "fields" / "snap_000060.h5"));
+  EXPECT_FALSE(fs::exists(dir / "fields" / "snap_000090.h5"));
+  fs::remove(target);
+  fs::remove_all(dir);
+}
