@@ -47,7 +47,7 @@ add_subdirectory(analysis)
 set(PLUNGE_HOST_SOURCES
   ${PROJECT_SOURCE_DIR}/solver/toml_tree.cpp ${PROJECT_SOURCE_DIR}/solver/case.cpp
   ${PROJECT_SOURCE_DIR}/solver/axis_spec.cpp ${PROJECT_SOURCE_DIR}/solver/divergence_guard.cpp
-  ${PROJECT_SOURCE_DIR}/bodies/stl_reader.cpp)
+  ${PROJECT_SOURCE_DIR}/solver/memory_estimate.cpp ${PROJECT_SOURCE_DIR}/bodies/stl_reader.cpp)
 add_library(plunge_host STATIC ${PLUNGE_HOST_SOURCES})
 target_include_directories(plunge_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(plunge_host PUBLIC cxx_std_17)

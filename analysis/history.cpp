@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -45,6 +46,34 @@ void split_header(const std::string& field, std::string& name, std::string& unit
   name = trim(field.substr(0, open));
   const auto close = field.find(']', open);
   unit = trim(field.substr(open + 1, close == std::string::npos ? std::string::npos : close - open - 1));
+}
+
+// A name or a field from a file, safe to print: bytes outside printable ASCII as \xHH, at most
+// 40 characters (the same rule as solver/printable.hpp, which analysis/ does not include).
+std::string shown(const std::string& s) {
+  std::string out;
+  std::size_t n = 0;
+  for (; n < s.size() && out.size() < 40; ++n) {
+    const unsigned char c = static_cast<unsigned char>(s[n]);
+    if (c < 0x20 || c >= 0x7f || c == '\\') {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02X", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (n < s.size()) out += "... (" + std::to_string(s.size()) + " bytes)";
+  return out;
+}
+
+// The first byte no text file holds (a NUL, a control character other than white space), or npos.
+std::size_t first_binary_byte(const std::string& bytes) {
+  for (std::size_t m = 0; m < bytes.size(); ++m) {
+    const unsigned char c = static_cast<unsigned char>(bytes[m]);
+    if ((c < 0x20 && c != '\n' && c != '\r' && c != '\t' && c != '\f' && c != '\v') || c == 0x7f) return m;
+  }
+  return std::string::npos;
 }
 
 bool has_extension(const std::string& path, const char* ext) {
@@ -107,8 +136,20 @@ int ColumnTable::find(const std::string& name) const {
 }
 
 ColumnTable read_columns_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the history file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error(path + ": cannot open the history file");
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  // A binary file read as CSV made a header of raw bytes, printed back as column names.
+  if (bytes.rfind("\x89HDF\r\n\x1a\n", 0) == 0)
+    throw std::runtime_error(path + ": is an HDF5 file, not a CSV history (give it a .h5 name)");
+  const std::size_t binary = first_binary_byte(bytes);
+  if (binary != std::string::npos) {
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(bytes[binary]));
+    throw std::runtime_error(path + ": not a CSV history: binary data (byte " + byte + " at offset " +
+                             std::to_string(binary) + "); give a run folder, its history.csv or its history.h5");
+  }
+  std::istringstream in(bytes);
   ColumnTable table;
   table.source = path;
   std::string line;
@@ -146,10 +187,11 @@ ColumnTable read_columns_csv(const std::string& path) {
       const double v = std::strtod(s, &end);
       if (fields[c].empty() || end == s || *end != '\0') {
         throw std::runtime_error(path + ":" + std::to_string(line_no) + ": column " +
-                                 table.names[c] + " holds '" + fields[c] + "', not a number");
+                                 shown(table.names[c]) + " holds '" + shown(fields[c]) + "', not a number");
       }
       table.columns[c].push_back(v);
     }
+    table.row_lines.push_back(line_no);
   }
   if (!have_header) throw std::runtime_error(path + ": no header line (an empty file?)");
   return table;
@@ -214,13 +256,13 @@ RunHistory history_from_columns(const ColumnTable& table) {
       std::string have;
       for (const auto& n : table.names) have += (have.empty() ? "" : ", ") + n;
       throw std::runtime_error(table.source + ": missing column '" + required +
-                               "' (needs t, z, vz, az; has " + (have.empty() ? "none" : have) + ")");
+                               "' (needs t, z, vz, az; has " + (have.empty() ? "none" : shown(have)) + ")");
     }
   }
   const std::size_t n = pick(table, "t")->size();
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     if (table.columns[c].size() != n) {
-      throw std::runtime_error(table.source + ": column " + table.names[c] + " has " +
+      throw std::runtime_error(table.source + ": column " + shown(table.names[c]) + " has " +
                                std::to_string(table.columns[c].size()) + " values, t has " +
                                std::to_string(n));
     }
@@ -246,6 +288,18 @@ RunHistory history_from_columns(const ColumnTable& table) {
   if (theta_col >= 0 && table.units[static_cast<std::size_t>(theta_col)] == "rad") {
     for (auto& v : h.theta) v *= 180.0 / 3.14159265358979323846;
   }
+  // A NaN would reach the smoothing as "lowess: point 110 is not finite": say where it is.
+  for (const char* name : {"t", "x", "z", "theta", "vx", "vz", "ax", "az", "wy_dot", "z_low"}) {
+    const auto* col = pick(table, name);
+    if (!col) continue;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite((*col)[i])) {
+        const std::string where = table.row_lines.size() == n ? ":" + std::to_string(table.row_lines[i]) : "";
+        throw std::runtime_error(table.source + where + ": column " + name + " holds " + std::to_string((*col)[i]) +
+                                 " in row " + std::to_string(i + 1) + " (the run's sample " + std::to_string(i) +
+                                 "); the analysis needs finite numbers (a diverged run? cut the history before it)");
+      }
+  }
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(h.t[i]) || (i > 0 && !(h.t[i] > h.t[i - 1]))) {
       throw std::runtime_error(table.source + ": t must increase strictly; sample " +
@@ -262,10 +316,18 @@ RunHistory read_history(const std::string& path) {
     const fs::path csv = fs::path(path) / "history.csv";
     if (fs::exists(h5)) return history_from_columns(read_columns_h5(h5.string()));
     if (fs::exists(csv)) return history_from_columns(read_columns_csv(csv.string()));
-    throw std::runtime_error(path + ": run directory without history.h5 or history.csv");
+    std::string cases;
+    for (const auto& e : fs::directory_iterator(path, ec))
+      if (e.path().extension() == ".toml" && cases.empty()) cases = e.path().filename().string();
+    throw std::runtime_error(path + ": run directory without history.h5 or history.csv" +
+                             (cases.empty() ? std::string() : " (it holds " + cases + ": a folder of cases, not a run?)"));
   }
   if (!fs::exists(path, ec)) {
     throw std::runtime_error(path + ": no such run (expected a run directory, a .csv or a .h5 file)");
+  }
+  if (has_extension(path, ".toml")) {
+    throw std::runtime_error(path + ": is a case file, not a run: run it (plunge run " + path +
+                             ") and analyze the folder it writes (runs/<name>)");
   }
   if (has_extension(path, ".h5") || has_extension(path, ".hdf5")) {
     return history_from_columns(read_columns_h5(path));

@@ -37,6 +37,7 @@ struct ColumnTable {
   std::vector<std::string> names;  // base names (before '[')
   std::vector<std::string> units;  // inside the brackets, "" when none
   std::vector<std::vector<double>> columns;
+  std::vector<std::size_t> row_lines;  // CSV: the file's line of each row (empty for HDF5)
   // Index of a column by base name, or -1.
   int find(const std::string& name) const;
 };
@@ -45,11 +46,13 @@ ColumnTable read_columns_csv(const std::string& path);
 ColumnTable read_columns_h5(const std::string& path);
 
 // Picks out the analysis columns, checks that t, z, vz and az are there, that all columns have
-// the same length (at least 2 samples) and that t increases strictly. Throws
-// std::runtime_error naming the file and what is wrong.
+// the same length (at least 2 samples), that the analysis columns hold finite numbers and that t
+// increases strictly. Throws std::runtime_error naming the file (the line, for CSV), the column
+// and what is wrong.
 RunHistory history_from_columns(const ColumnTable& table);
 
-// RUN/ (history.h5, else history.csv), or a .csv or .h5 file.
+// RUN/ (history.h5, else history.csv), or a .csv or .h5 file. A case file (.toml), a binary
+// file that is no HDF5 and a folder without a history are refused saying so.
 RunHistory read_history(const std::string& path);
 
 // Writes the standard columns of h as CSV (used by tests and by tools that make histories).

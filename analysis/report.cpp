@@ -61,6 +61,22 @@ std::string fit_line(const std::string& y, const std::string& x, const LinearFit
 
 AnalyzeReport analyze_runs(const AnalyzeOptions& options) {
   if (options.runs.empty()) throw std::runtime_error("analyze: no runs given");
+  // The options before the runs: --rho 0 printed NaN shape factors, and --span 2 smoothed over
+  // every sample as --span 1 would, silently.
+  if (!(options.rho > 0) || !std::isfinite(options.rho))
+    throw std::runtime_error("analyze: --rho = " + num(options.rho) + " kg/m^3 must be a positive density");
+  const LowessOptions& sm = options.peaks.smoothing;
+  if (!(sm.span > 0 && sm.span <= 1))
+    throw std::runtime_error("analyze: --span = " + num(sm.span) +
+                             " is outside (0, 1]: it is the fraction of the samples after contact that each local "
+                             "LOWESS fit uses (the paper: 0.03 to 0.2)");
+  if (sm.iterations < 0 || sm.iterations > 100)
+    throw std::runtime_error("analyze: --iter = " + std::to_string(sm.iterations) +
+                             " is outside [0, 100] (LOWESS robustness iterations: 0 to 3 in practice)");
+  if (sm.delta && (!(*sm.delta >= 0) || !std::isfinite(*sm.delta)))
+    throw std::runtime_error("analyze: --delta = " + num(*sm.delta) + " s must be a time >= 0");
+  for (const auto& run : options.runs)
+    if (run.empty()) throw std::runtime_error("analyze: a run name is empty");
   AnalyzeReport report;
   report.options = options;
   std::vector<RunPeak> points;

@@ -172,9 +172,21 @@ TheoryResult evaluate_theory(const TheoryInput& in) {
     r.gamma = in.pile_up;
     r.gamma_source = "given";
   } else {
+    // Outside its range the fit is not a prediction: it drops below 1 (less than no pile-up) at
+    // 49.8 deg and below 0 at 76.8 deg, where a_zmax came out negative with exit status 0.
+    if (!paper_pile_up_fit_in_range(beta_bar)) {
+      const double deg = rad_to_deg(beta_bar);
+      throw std::runtime_error(std::string(in.asymmetric ? "beta_bar (eq 15 of --deadrise-left and --deadrise-right)"
+                                                         : "--deadrise") +
+                               " = " + format_number(deg, 6) + " deg is outside [" +
+                               format_number(paper_pile_up_fit_min_deg, 3) + ", " +
+                               format_number(paper_pile_up_fit_max_deg, 3) +
+                               "] deg, the range of the paper's pile-up fit gamma = -0.3245 tan(beta) + 1.3841 (it "
+                               "gives " + format_number(paper_pile_up_fit(beta_bar), 4) +
+                               " there); give the pile-up coefficient with --pile-up GAMMA (Wagner: 1.5708)");
+    }
     r.gamma = paper_pile_up_fit(beta_bar);
     r.gamma_source = "paper_fit";
-    r.warning = paper_pile_up_fit_warning(beta_bar);
   }
   // The symmetric form reports the given angle exactly, not atan(tan(beta)).
   r.beta_bar_deg = in.asymmetric ? rad_to_deg(beta_bar) : in.deadrise_deg;

@@ -127,7 +127,7 @@ struct TheoryResult {
   double beta_bar_deg = 0.0;
   double gamma = 0.0;
   std::string gamma_source;    // "given" or "paper_fit"
-  std::string warning;         // non-empty when the paper's fit is used outside its range
+  std::string warning;         // a note for stderr (empty: evaluate_theory refuses the fit outside its range)
   double shape_factor_s = 0.0;   // eq (2) form
   double shape_factor_st = 0.0;  // Table 2 form
   double a_zmax = 0.0;
@@ -136,8 +136,9 @@ struct TheoryResult {
   double t_star = 0.0;
 };
 
-// Validates the input (throws std::runtime_error naming the bad value) and evaluates eq (1)
-// or eq (17).
+// Validates the input (throws std::runtime_error naming the bad value: a deadrise outside
+// (0, 90) deg, or outside the pile-up fit's [10, 30] deg without a given pile-up coefficient)
+// and evaluates eq (1) or eq (17).
 TheoryResult evaluate_theory(const TheoryInput& input);
 // `name = value unit`, one per line.
 std::string format_theory_text(const TheoryResult& r);

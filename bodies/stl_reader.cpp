@@ -2,11 +2,14 @@
 // header, so the host compiler builds it in a CUDA build too.
 #include "bodies/stl_reader.hpp"
 
+#include "solver/printable.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -93,7 +96,7 @@ void parse_ascii(const std::string& text, const std::string& path, TriangleMesh&
   std::istringstream in(text);
   std::string line;
   int line_no = 0, nvert = 0;
-  bool in_facet = false;
+  bool in_facet = false, ended = false;
   Vec v[3];
   Welder weld(mesh);
   auto fail = [&](const std::string& what) -> void {
@@ -104,7 +107,17 @@ void parse_ascii(const std::string& text, const std::string& path, TriangleMesh&
     std::istringstream ls(line);
     std::string word;
     if (!(ls >> word)) continue;
-    if (word == "solid" || word == "endsolid" || word == "outer" || word == "endloop") continue;
+    if (word == "endsolid") {
+      if (in_facet) fail("'endsolid' inside a facet (missing 'endfacet')");
+      ended = true;
+      continue;
+    }
+    if (word == "solid") {
+      ended = false;  // a file may hold several solids, each closed by its endsolid
+      continue;
+    }
+    if (ended) fail("'" + printable(word) + "' after 'endsolid'");
+    if (word == "outer" || word == "endloop") continue;
     if (word == "facet") {
       if (in_facet) fail("'facet' inside a facet (missing 'endfacet')");
       in_facet = true;
@@ -117,7 +130,8 @@ void parse_ascii(const std::string& text, const std::string& path, TriangleMesh&
         if (!(ls >> tok)) fail("'vertex' needs 3 coordinates");
         char* end = nullptr;
         const double x = std::strtod(tok.c_str(), &end);
-        if (end == tok.c_str() || *end != '\0' || !std::isfinite(x)) fail("'" + tok + "' is not a finite number");
+        if (end == tok.c_str() || *end != '\0' || !std::isfinite(x))
+          fail("'" + printable(tok) + "' is not a finite number");
         v[nvert][a] = x;
       }
       ++nvert;
@@ -127,39 +141,66 @@ void parse_ascii(const std::string& text, const std::string& path, TriangleMesh&
       weld.add(v);
       in_facet = false;
     } else {
-      fail("unexpected '" + word + "' (expected solid, facet, outer loop, vertex, endloop, endfacet, endsolid)");
+      fail("unexpected '" + printable(word) + "' (expected solid, facet, outer loop, vertex, endloop, endfacet, endsolid)");
     }
   }
   if (in_facet) fail("the file ends inside a facet");
+  if (!ended) fail("the file ends without 'endsolid' (a truncated file?)");
 }
 
 }  // namespace
 
 TriangleMesh read_stl(const std::string& path) {
+  std::error_code ec;
+  // An ifstream opens a folder on Linux and fails on the first read ("basic_filebuf::underflow").
+  if (std::filesystem::is_directory(path, ec)) throw StlError(path + ": is a folder, not an STL file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw StlError(path + ": cannot open the STL file");
   std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   TriangleMesh mesh;
   mesh.source = path;
+  if (bytes.empty()) throw StlError(path + ": the STL file is empty");
   bool binary = false;
+  std::uint32_t n = 0;
   if (bytes.size() >= 84) {
-    std::uint32_t n = 0;
     const unsigned char* b = reinterpret_cast<const unsigned char*>(bytes.data() + 80);
     n = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
     binary = bytes.size() == 84 + 50 * static_cast<std::size_t>(n);
   }
+  // An ASCII STL is text: a byte that no text holds (a NUL, a control character other than
+  // white space) means binary data, whatever the 80-byte header says. Many exporters start that
+  // header with "solid", so the word alone does not make a file ASCII.
+  std::size_t first_binary = std::string::npos;
+  for (std::size_t m = 0; m < bytes.size() && first_binary == std::string::npos; ++m) {
+    const unsigned char c = static_cast<unsigned char>(bytes[m]);
+    if ((c < 0x20 && c != '\n' && c != '\r' && c != '\t' && c != '\f' && c != '\v') || c == 0x7f) first_binary = m;
+  }
   if (binary) {
     parse_binary(bytes, path, mesh);
+  } else if (first_binary != std::string::npos) {
+    const std::string size = std::to_string(bytes.size()) + " bytes";
+    if (bytes.size() < 84)
+      throw StlError(path + ": not an STL file: binary data (byte " + std::to_string(first_binary) +
+                     ") in " + size + ", shorter than a binary STL's 84-byte header");
+    const std::size_t expected = 84 + 50 * static_cast<std::size_t>(n);
+    throw StlError(path + ": a binary STL whose size does not match its header: " + std::to_string(n) +
+                   " triangles need 84 + 50 x " + std::to_string(n) + " = " + std::to_string(expected) + " bytes, the file has " +
+                   size + (bytes.size() < expected ? " (truncated?)" : " (trailing data?)") + "; header \"" +
+                   printable(bytes.substr(0, 80)) + "\"");
   } else {
     std::istringstream in(bytes);
     std::string first;
     in >> first;
     if (first != "solid")
-      throw StlError(path + ": not an STL file: neither ASCII (starting with 'solid') nor binary (84 + 50 n bytes, " +
-                     std::to_string(bytes.size()) + " bytes here)");
+      throw StlError(path + ": not an STL file: neither ASCII (starting with 'solid', not '" + printable(first) +
+                     "') nor binary (84 + 50 n bytes, " + std::to_string(bytes.size()) + " bytes here)");
     parse_ascii(bytes, path, mesh);
   }
-  if (mesh.triangles.empty()) throw StlError(path + ": the STL file has no (non-degenerate) triangles");
+  if (mesh.triangles.empty())
+    throw StlError(path + ": the STL file has no (non-degenerate) triangles" +
+                   (mesh.dropped_degenerate ? " (" + std::to_string(mesh.dropped_degenerate) +
+                                                  " had two equal vertices and were left out)"
+                                            : std::string()));
   require_closed(mesh);
   return mesh;
 }

@@ -3,7 +3,9 @@
 #include "bodies/stl_surface.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <vector>
 
@@ -99,8 +101,31 @@ LatticeSampler mesh_lattice_sdf(const TriangleMesh& mesh, const GridMetric& metr
         }
   }
 
-  // Sign: crossings of each lattice column with the surface.
-  std::vector<std::vector<double>> crossings(static_cast<std::size_t>(len[0]) * len[1]);
+  // Orientation: when every edge is walked once each way by its two triangles, the triangles
+  // agree on a side, and the sign of the enclosed volume says whether that side is outside. Then
+  // each crossing of a column enters or leaves the body, and a column that enters twice before
+  // leaving passes through two solids that overlap (or one inside the other): ray parity would
+  // count their overlap as outside. Without a consistent orientation only parity is used.
+  int outward = 0;  // +1: counter-clockwise seen from outside, -1: clockwise, 0: not consistent
+  {
+    std::map<std::pair<int, int>, int> directed;
+    for (const auto& t : mesh.triangles)
+      for (int m = 0; m < 3; ++m) ++directed[{t[m], t[(m + 1) % 3]}];
+    bool consistent = true;
+    for (const auto& [edge, count] : directed)
+      if (count != 1 || directed.count({edge.second, edge.first}) == 0) consistent = false;
+    const double volume = enclosed_volume(mesh);
+    if (consistent && volume != 0) outward = volume > 0 ? 1 : -1;
+  }
+
+  // Sign: crossings of each lattice column with the surface, each with +1 where the column
+  // enters the body going up (for a consistent orientation) and -1 where it leaves.
+  struct Crossing {
+    double z;
+    int enters;
+    bool operator<(const Crossing& o) const { return z < o.z; }
+  };
+  std::vector<std::vector<Crossing>> crossings(static_cast<std::size_t>(len[0]) * len[1]);
   for (const auto& t : mesh.triangles) {
     const Vec& a = mesh.vertices[t[0]];
     const Vec& b = mesh.vertices[t[1]];
@@ -122,7 +147,9 @@ LatticeSampler mesh_lattice_sdf(const TriangleMesh& mesh, const GridMetric& metr
         const double wb = ((p[0] - a[0]) * (c[1] - a[1]) - (p[1] - a[1]) * (c[0] - a[0])) / area2;
         const double wc = ((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])) / area2;
         const double z = a[2] + wb * (b[2] - a[2]) + wc * (c[2] - a[2]);
-        crossings[static_cast<std::size_t>(i) * len[1] + j].push_back(std::min(zmax, std::max(zmin, z)));
+        // Outward normal up (its projection counter-clockwise for outward = +1): the column leaves.
+        const int enters = area2 > 0 ? -outward : outward;
+        crossings[static_cast<std::size_t>(i) * len[1] + j].push_back({std::min(zmax, std::max(zmin, z)), enters});
       }
   }
 
@@ -136,9 +163,20 @@ LatticeSampler mesh_lattice_sdf(const TriangleMesh& mesh, const GridMetric& metr
                        std::to_string(coord[1][j]) + " crosses the surface " + std::to_string(col.size()) +
                        " times (odd): the surface is not watertight");
       std::sort(col.begin(), col.end());
+      if (outward != 0) {
+        int inside = 0;
+        for (std::size_t m = 0; m < col.size(); ++m) {
+          inside += col[m].enters;
+          if (inside > 1 && m + 1 < col.size() && col[m + 1].z > col[m].z)
+            throw StlError(mesh.source + ": the surface holds solids that overlap (or one inside another): the column x = " +
+                           std::to_string(coord[0][i]) + ", y = " + std::to_string(coord[1][j]) +
+                           " enters the body twice without leaving it between z = " + std::to_string(col[m].z) +
+                           " and " + std::to_string(col[m + 1].z) + "; merge them into one closed surface");
+        }
+      }
       std::size_t below = 0;
       for (int k = 0; k < len[2]; ++k) {
-        while (below < col.size() && col[below] < coord[2][k]) ++below;
+        while (below < col.size() && col[below].z < coord[2][k]) ++below;
         const double d = dist[at(i, j, k)];
         h(i, j, k) = (below % 2 == 1) ? -d : d;
       }

@@ -25,7 +25,7 @@ void register_theory(CLI::App& app) {
       "  plunge theory --deadrise 30 --mass 4.6842 --v0 5.5 [--pile-up 1.1967]\n"
       "  plunge theory --deadrise-left 20 --deadrise-right 40 --mass 4.6842 --v0 5.5\n"
       "Without --pile-up, gamma comes from the paper's fit -0.3245 tan(beta_bar) + 1.3841,\n"
-      "meant for beta_bar in [10, 30] deg (a warning outside).");
+      "meant for beta_bar in [10, 30] deg: outside it, give --pile-up.");
   CLI::Option* o_deadrise = sub->add_option("--deadrise", opt->deadrise, "deadrise angle of a symmetric wedge [deg]");
   CLI::Option* o_left = sub->add_option("--deadrise-left", opt->left, "left deadrise angle of an asymmetric wedge [deg]");
   CLI::Option* o_right = sub->add_option("--deadrise-right", opt->right, "right deadrise angle of an asymmetric wedge [deg]");

@@ -24,6 +24,9 @@ void validate(const AxisSpec& a, const std::string& axis) {
   if (!(std::isfinite(a.lo) && std::isfinite(a.hi)) || !(a.hi > a.lo))
     axis_error(axis, "hi = " + num(a.hi) + " must be greater than lo = " + num(a.lo));
   if (a.cells < 0) axis_error(axis, "cells = " + std::to_string(a.cells) + " must be positive");
+  if (a.cells > max_axis_cells)
+    axis_error(axis, "cells = " + std::to_string(a.cells) + " is more than the " + std::to_string(max_axis_cells) +
+                         " cells an axis may have");
   if (a.cells > 0) return;
   if (a.zones.empty() && !(a.max_spacing > 0))
     axis_error(axis, "give either cells, or refined zones and/or max_spacing");
@@ -74,8 +77,17 @@ std::vector<double> build_axis_nodes(const AxisSpec& a, const std::string& axis)
     inv_prev = inv;
   }
   const double total = s.back();
+  // Checked as a double before the cast: a count beyond INT_MAX is undefined behaviour in the cast.
+  if (!(total <= max_axis_cells)) {
+    double smallest = a.max_spacing > 0 ? a.max_spacing : std::numeric_limits<double>::infinity();
+    std::string key = "max_spacing";
+    for (const auto& z : a.zones)
+      if (z.spacing < smallest) smallest = z.spacing, key = "zones' spacing";
+    axis_error(axis, key + " = " + num(smallest) + " on [" + num(a.lo) + ", " + num(a.hi) + "] needs " +
+                         num(std::ceil(total)) + " cells, more than the " + std::to_string(max_axis_cells) +
+                         " an axis may have: give a larger spacing");
+  }
   const int n = std::max(1, static_cast<int>(std::ceil(total - 1e-9)));
-  if (n > 1 << 24) axis_error(axis, "needs " + std::to_string(n) + " cells: spacings too small");
   nodes.resize(n + 1);
   nodes[0] = a.lo;
   int m = 0;

@@ -29,7 +29,17 @@ struct AxisSpec {
   double max_spacing = 0;      // [m]; 0: no cap
 };
 
-// Nodes (faces) of one axis, from lo to hi inclusive. Throws std::invalid_argument on a bad spec.
+// The most cells one axis may have, and the whole grid with its ghost layers: far above any case
+// that fits a machine (100000 cells per axis is 10 um cells on a 1 m axis), and low enough that
+// a cell count, a padded extent and a flat cell index all fit the int the kernels index with
+// (2^31 - 1). A spacing that would need more is a mistake in the case (max_spacing = 1e-12 on a
+// 0.1 m axis asked for 1e11 cells, which overflowed the int and ran a 1-cell grid).
+constexpr int max_axis_cells = 100000;
+constexpr int grid_ghost_layers = 2;  // Grid::ghosts (solver/grid.hpp): second-order upwind reaches two cells
+constexpr long long max_grid_cells = (1LL << 31) - 1;
+
+// Nodes (faces) of one axis, from lo to hi inclusive. Throws std::invalid_argument on a bad spec,
+// naming the axis and the key ("grid.x: max_spacing = 1e-12 ... needs 1e+11 cells ...").
 std::vector<double> build_axis_nodes(const AxisSpec& spec, const std::string& axis_name = "axis");
 
 }  // namespace plunge::solver

@@ -21,7 +21,11 @@ bodies::MotionMode mode_of(MotionMode m) {
 }
 }  // namespace
 
-BodyMotion::BodyMotion(const Grid& grid, const Case& c, FlowFields& fields) : grid_(grid), case_(c) {
+BodyMotion::BodyMotion(const Grid& grid, const Case& c, FlowFields& fields)
+    : BodyMotion(grid, c, fields.fluid_fraction, fields.aperture) {}
+
+BodyMotion::BodyMotion(const Grid& grid, const Case& c, const CellField& fluid_fraction, const FaceField& aperture)
+    : grid_(grid), case_(c) {
   const Body& b = c.body;
   // 2D: the prism spans the grid's y extent; per metre of span means dividing by it.
   span_ = grid.is_2d() ? grid.extent(1) : 1.0;
@@ -31,8 +35,27 @@ BodyMotion::BodyMotion(const Grid& grid, const Case& c, FlowFields& fields) : gr
   if (b.type == BodyType::none) {
     // A grid moving without a body (prescribed motion only): nothing is cut.
   } else if (b.type == BodyType::stl) {
-    const bodies::TriangleMesh mesh = bodies::transformed(bodies::read_stl(b.stl_file), place);
-    geometry_ = bodies::compute_cut_cells(grid.metric(), mesh, fields.fluid_fraction, fields.aperture, options);
+    // The STL's own message names the file (and its line); the case's line says which key read it.
+    const std::string at = c.source + (b.stl_file_line ? ":" + std::to_string(b.stl_file_line) : "") + ": body.file: ";
+    bodies::TriangleMesh mesh;
+    try {
+      mesh = bodies::transformed(bodies::read_stl(b.stl_file), place);
+      geometry_ = bodies::compute_cut_cells(grid.metric(), mesh, fluid_fraction, aperture, options);
+    } catch (const bodies::StlError& e) {
+      throw bodies::StlError(at + e.what());
+    }
+    if (geometry_.surface.size == 0 && geometry_.solid_cells == grid.interior_cells()) {
+      // Not "outside the grid": every cell is inside the surface (a mesh in millimetres read as
+      // metres, or placed around the domain).
+      double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+      for (const auto& v : mesh.vertices)
+        for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], v[a]), hi[a] = std::max(hi[a], v[a]);
+      throw std::runtime_error(at + b.stl_file + " encloses the whole domain (every cell is " +
+                               "inside it): its placed bounding box is [" + std::to_string(lo[0]) + ", " +
+                               std::to_string(hi[0]) + "] x [" + std::to_string(lo[1]) + ", " + std::to_string(hi[1]) +
+                               "] x [" + std::to_string(lo[2]) + ", " + std::to_string(hi[2]) +
+                               "] m; check its units (metres) and body.position");
+    }
   } else {
     bodies::BodyShape shape;
     if (b.type == BodyType::wedge)
@@ -43,10 +66,11 @@ BodyMotion::BodyMotion(const Grid& grid, const Case& c, FlowFields& fields) : gr
       shape.add(bodies::placed(bodies::make_cylinder_y(b.radius), place));
     else
       shape.add(bodies::placed(bodies::make_elliptic_cylinder_y(b.semi_axes[0], b.semi_axes[1]), place));
-    geometry_ = bodies::compute_cut_cells(grid.metric(), shape, fields.fluid_fraction, fields.aperture, options);
+    geometry_ = bodies::compute_cut_cells(grid.metric(), shape, fluid_fraction, aperture, options);
   }
   if (b.type != BodyType::none && geometry_.surface.size == 0)
-    throw std::runtime_error(c.source + ": [body] lies outside the grid (no cut cells): check body.position");
+    throw std::runtime_error(c.source + ": [body] lies outside the grid (no cut cells): check body.position" +
+                             (b.type == BodyType::stl ? " and the units of " + b.stl_file + " (metres)" : std::string()));
 
   bodies::RigidBodySettings s;
   s.name = c.source + " [body]";
@@ -109,7 +133,8 @@ void BodyMotion::place_probes(const Grid& grid, const Case& c) {
         h += std::pow(nodes[i] - nodes[i - 1], 2);
       }
     if (best_n < 0 || best > 4 * h)
-      throw std::runtime_error(c.source + ": [[body.probes]] \"" + probes[m].name + "\" at (" +
+      throw std::runtime_error(c.source + (probes[m].line ? ":" + std::to_string(probes[m].line) : "") +
+                               ": body.probes.position: [[body.probes]] \"" + probes[m].name + "\" at (" +
                                std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) +
                                ") is " + std::to_string(std::sqrt(best)) +
                                " m from the body's surface: give a point on the surface (the case's coordinates at t = 0)");

@@ -19,7 +19,12 @@ namespace plunge::solver {
 class BodyMotion : public BodyCoupling {
  public:
   // Builds the shape from [body], writes fluid_fraction and aperture, sets up the rigid body.
+  // Throws std::runtime_error for a body it cannot place: outside the grid, enclosing it, a
+  // probe off the surface, a bad STL file (bodies::StlError).
   BodyMotion(const Grid& grid, const Case& c, FlowFields& fields);
+  // The same with the two geometry fields alone (a padded cell field and a padded face field):
+  // what `plunge run --check` makes, to make every check a run makes without the flow fields.
+  BodyMotion(const Grid& grid, const Case& c, const CellField& fluid_fraction, const FaceField& aperture);
 
   const bodies::CutCellGeometry& geometry() const { return geometry_; }
   EmbeddedBody embedded() const;

@@ -1,11 +1,13 @@
 #include "solver/case.hpp"
 
+#include "solver/printable.hpp"
 #include "solver/toml_tree.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -63,6 +65,31 @@ std::string fmt(double v) {
   return s.str();
 }
 
+// Edit distance with transpositions (optimal string alignment: gird for grid is one edit), for
+// "did you mean" (keys are short: the quadratic table is nothing).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// Whether `typed` looks like a misspelling of `key`: a prefix or a suffix of it or the other way
+// round (deadrise for deadrise_deg, stl_file for file), or a few edits away (a third of the length: half_widht for
+// half_width, but not hi for lo).
+bool looks_like(const std::string& typed, const std::string& key) {
+  const std::size_t shorter = std::min(typed.size(), key.size());
+  if (shorter >= 3 && (typed.compare(0, shorter, key, 0, shorter) == 0)) return true;
+  // A suffix too: stl_file for file.
+  if (shorter >= 4 && typed.compare(typed.size() - shorter, shorter, key, key.size() - shorter, shorter) == 0) return true;
+  return edit_distance(typed, key) <= std::max<std::size_t>(1, shorter / 3) && shorter >= 2;
+}
+
 // Reads one TOML table: every key it is asked for is marked known, and finish() rejects the
 // rest, so a misspelt key is an error, not a silently ignored setting.
 class TableReader {
@@ -86,11 +113,25 @@ class TableReader {
     return table_ ? table_->get(key) : nullptr;
   }
 
+  // A required key (or table) that is absent. When the table holds a key not read so far that
+  // looks like it, that key is the mistake (`deadrise = 20` for deadrise_deg): it is reported,
+  // at its line, rather than the missing one.
+  [[noreturn]] void fail_missing(const std::string& key, const std::string& what) {
+    known_.insert(key);
+    if (table_)
+      for (std::size_t m = 0; m < table_->keys.size(); ++m) {
+        const std::string& typed = table_->keys[m];
+        if (!known_.count(typed) && looks_like(typed, key))
+          fail_at(&table_->items[m], typed, "unknown key; did you mean " + key + "? " + qualified(key) + " " + what);
+      }
+    fail_at(nullptr, key, what);
+  }
+
   double number(const std::string& key, double fallback, double lo, double hi, bool lo_open = false,
                 bool required = false) {
     const TomlNode* n = node(key);
     if (!n) {
-      if (required) fail_at(nullptr, key, "is required (a number)");
+      if (required) fail_missing(key, "is required (a number)");
       return fallback;
     }
     if (!n->is_number()) fail_at(n, key, std::string("must be a number, not a ") + type_name(*n));
@@ -144,7 +185,7 @@ class TableReader {
   std::vector<double> numbers(const std::string& key, size_t count, bool required = false) {
     const TomlNode* n = node(key);
     if (!n) {
-      if (required) fail_at(nullptr, key, "is required (an array of " + std::to_string(count) + " numbers)");
+      if (required) fail_missing(key, "is required (an array of " + std::to_string(count) + " numbers)");
       return {};
     }
     if (n->type != TomlNode::Type::array || n->items.size() != count)
@@ -193,9 +234,15 @@ class TableReader {
     for (std::size_t m = 0; m < table_->keys.size(); ++m) {
       const std::string& key = table_->keys[m];
       if (known_.count(key)) continue;
-      std::string list;
-      for (const auto& s : known_) list += (list.empty() ? "" : ", ") + s;
-      fail_at(&table_->items[m], key, "unknown key (known here: " + list + ")");
+      std::string list, closest;
+      std::size_t best = std::string::npos;
+      for (const auto& s : known_) {
+        list += (list.empty() ? "" : ", ") + s;
+        if (looks_like(key, s) && edit_distance(key, s) < best) best = edit_distance(key, s), closest = s;
+      }
+      fail_at(&table_->items[m], key,
+              "unknown key" + (closest.empty() ? std::string() : "; did you mean " + closest + "?") + " (known here: " +
+                  list + ")");
     }
   }
 
@@ -219,14 +266,39 @@ class TableReader {
 };
 
 constexpr double huge = 1e30;
+constexpr std::size_t max_run_name_length = 100;
 
-AxisSpec read_axis(TableReader t, const char* name) {
+// What is wrong with a run name, or "". The name becomes a folder (runs/<name>), so it must be
+// one plain path component on every file system: no separators, no "." or "..", nothing a
+// shell or a terminal would take for something else (a newline, a NUL, a Unicode space).
+std::string run_name_problem(const std::string& name) {
+  if (name.empty()) return "is empty";
+  if (name.size() > max_run_name_length) return "is " + std::to_string(name.size()) + " characters long";
+  if (name == "." || name == "..") return "is a folder of its own";
+  if (name[0] == '.') return "starts with . (a hidden folder)";
+  for (const char ch : name) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if (std::isalnum(u) && u < 0x80) continue;
+    if (ch == '_' || ch == '-' || ch == '.') continue;
+    if (ch == '/' || ch == '\\') return "holds a slash";
+    if (ch == '\n') return "holds a newline";
+    if (ch == '\0') return "holds a NUL byte";
+    if (ch == ' ') return "holds a space";
+    if (u < 0x20 || u == 0x7f) return "holds a control character";
+    if (u >= 0x80) return "holds a non-ASCII character (a Unicode space or letter)";
+    return std::string("holds '") + ch + "'";
+  }
+  return "";
+}
+
+// One axis; `cells_out` gets its cell count (the grid builder's, so a spacing that would need
+// more cells than an axis may have is refused here, with the line, before anything is built).
+AxisSpec read_axis(TableReader t, const char* name, long& cells_out) {
   AxisSpec a;
-  if (!t.present()) t.fail_at(nullptr, "", std::string("table [grid.") + name + "] is required");
   a.lo = t.number("lo", a.lo, -huge, huge, false, true);
   a.hi = t.number("hi", a.hi, -huge, huge, false, true);
   if (!(a.hi > a.lo)) t.fail_at(t.node("hi"), "hi", "= " + fmt(a.hi) + " must be greater than lo = " + fmt(a.lo));
-  a.cells = static_cast<int>(t.integer("cells", a.cells, 1, 1 << 24));
+  a.cells = static_cast<int>(t.integer("cells", a.cells, 1, max_axis_cells));
   a.stretch_ratio = t.number("stretch_ratio", a.stretch_ratio, 1.0, 2.0);
   a.max_spacing = t.number("max_spacing", a.max_spacing, 0, huge, true);
   for (TableReader z : t.subs("zones")) {
@@ -250,7 +322,28 @@ AxisSpec read_axis(TableReader t, const char* name) {
   for (const auto& z : a.zones)
     if (a.max_spacing > 0 && a.max_spacing < z.spacing)
       t.fail_at(t.node("max_spacing"), "max_spacing", "is below a zone's spacing " + fmt(z.spacing));
+  try {
+    cells_out = static_cast<long>(build_axis_nodes(a, name).size()) - 1;
+  } catch (const std::invalid_argument& e) {
+    // build_axis_nodes names the axis ("grid.x: ..."); the reader adds file:line and the same name.
+    std::string what = e.what();
+    const std::string prefix = std::string("grid.") + name + ": ";
+    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+    const TomlNode* at = t.node("max_spacing");
+    if (what.rfind("zones'", 0) == 0 || !at) at = t.node("zones");
+    t.fail_at(at, "", what);
+  }
   return a;
+}
+
+// The whole grid with its ghost layers must fit an int index (max_grid_cells).
+void check_grid_size(TableReader& g, const long (&cells)[3]) {
+  long long padded = 1;
+  for (int d = 0; d < 3; ++d) padded *= cells[d] + 2 * grid_ghost_layers;
+  if (padded > max_grid_cells)
+    g.fail_at(nullptr, "", std::to_string(cells[0]) + " x " + std::to_string(cells[1]) + " x " + std::to_string(cells[2]) +
+                               " cells make " + std::to_string(padded) + " with the ghost layers, more than the " +
+                               std::to_string(max_grid_cells) + " a grid may have: give larger spacings");
 }
 
 std::array<double, 3> triple(TableReader& t, const std::string& key, std::array<double, 3> fallback) {
@@ -259,11 +352,105 @@ std::array<double, 3> triple(TableReader& t, const std::string& key, std::array<
   return {v[0], v[1], v[2]};
 }
 
+// The x and z extent of an analytic body (its section, placed and pitched as the solver places
+// it: bodies/geometry.hpp, keel or centre at the body origin); the prisms are unbounded in y.
+// Returns false for an STL body (its extent is known once the file is read: solver/body_motion.cpp).
+bool body_extent(const Body& b, double lo[2], double hi[2]) {
+  const double deg = 3.14159265358979323846 / 180, th = b.pitch_deg * deg;
+  const double cs = std::cos(th), sn = std::sin(th);
+  // Nose-up pitch theta is a rotation by -theta about +y: x' = c x - s z, z' = s x + c z.
+  auto extend = [&](const std::vector<std::array<double, 2>>& xz) {
+    lo[0] = lo[1] = 1e300;
+    hi[0] = hi[1] = -1e300;
+    for (const auto& p : xz) {
+      const double x = b.position[0] + cs * p[0] - sn * p[1], z = b.position[2] + sn * p[0] + cs * p[1];
+      lo[0] = std::min(lo[0], x), hi[0] = std::max(hi[0], x);
+      lo[1] = std::min(lo[1], z), hi[1] = std::max(hi[1], z);
+    }
+  };
+  switch (b.type) {
+    case BodyType::wedge: {
+      const double c = b.half_width, h = c * std::tan(b.deadrise_deg * deg);
+      extend({{0, 0}, {-c, h}, {c, h}});
+      return true;
+    }
+    case BodyType::asymmetric_wedge: {
+      const double h = b.height;
+      extend({{0, 0}, {-h / std::tan(b.beta_left_deg * deg), h}, {h / std::tan(b.beta_right_deg * deg), h}});
+      return true;
+    }
+    case BodyType::cylinder:
+    case BodyType::elliptic_cylinder: {
+      const double a = b.type == BodyType::cylinder ? b.radius : b.semi_axes[0];
+      const double e = b.type == BodyType::cylinder ? b.radius : b.semi_axes[1];
+      // The rotated ellipse's half extents.
+      const double rx = std::sqrt(a * a * cs * cs + e * e * sn * sn), rz = std::sqrt(a * a * sn * sn + e * e * cs * cs);
+      lo[0] = b.position[0] - rx, hi[0] = b.position[0] + rx;
+      lo[1] = b.position[2] - rz, hi[1] = b.position[2] + rz;
+      return true;
+    }
+    default: return false;
+  }
+}
+
+// An analytic body must lie inside the domain in x and z (the cut cells would clip it at the
+// side, and the loads would be those of another body), except across a symmetry side through its
+// own plane of symmetry: the half model of cases/wedge_drop_half.toml, a wedge whose keel is on
+// x_lo = "symmetry". A body that crosses a symmetry side off its plane of symmetry is the other
+// mistake: the mirror image overlaps it.
+void check_body_in_domain(TableReader& b, const Case& c) {
+  double lo[2], hi[2];
+  if (!body_extent(c.body, lo, hi)) return;
+  const int axes[2] = {0, 2};
+  const char* names[2] = {"x", "z"};
+  const char* what = to_string(c.body.type);
+  const TomlNode* at = b.node("position");
+  const std::string key = at ? "position" : "type";
+  if (!at) at = b.node("type");
+  const std::string extent = std::string(what) + " spans x = [" + fmt(lo[0]) + ", " + fmt(hi[0]) + "], z = [" +
+                             fmt(lo[1]) + ", " + fmt(hi[1]) + "]";
+  for (int m = 0; m < 2; ++m) {
+    const AxisSpec& a = c.axis[axes[m]];
+    const double tol = 1e-9 * (a.hi - a.lo);
+    for (int side = 0; side < 2; ++side) {
+      const bool crosses = side == 0 ? lo[m] < a.lo - tol : hi[m] > a.hi + tol;
+      if (!crosses) continue;
+      const double plane = side == 0 ? a.lo : a.hi;
+      const std::string side_name = std::string(names[m]) + (side == 0 ? "_lo" : "_hi");
+      const BoundaryKind kind = c.boundaries.side[2 * axes[m] + side];
+      if ((side == 0 ? hi[m] <= a.lo + tol : lo[m] >= a.hi - tol))
+        b.fail_at(at, key, "the " + extent + ", wholly outside the domain's " + names[m] + " = [" + fmt(a.lo) + ", " +
+                               fmt(a.hi) + "]: move it into the domain");
+      if (kind != BoundaryKind::symmetry)
+        b.fail_at(at, key, "the " + extent + ", which leaves the domain's " + names[m] + " = [" + fmt(a.lo) + ", " +
+                               fmt(a.hi) + "] through " + side_name + " (\"" + to_string(kind) +
+                               "\"): move the body inside, enlarge the domain, or make that side a symmetry plane "
+                               "through the body's plane of symmetry (a half model)");
+      // Across a symmetry side: the body must be its own mirror image about the plane.
+      const double origin = c.body.position[axes[m]];
+      const bool symmetric_type = m == 0 ? (c.body.type == BodyType::wedge || c.body.type == BodyType::cylinder ||
+                                            c.body.type == BodyType::elliptic_cylinder)
+                                         : (c.body.type == BodyType::cylinder || c.body.type == BodyType::elliptic_cylinder);
+      if (!symmetric_type || c.body.pitch_deg != 0)
+        b.fail_at(at, key, "the " + extent + ", across the symmetry side " + side_name + " (" + names[m] + " = " +
+                               fmt(plane) + "), but the " + (c.body.pitch_deg != 0 ? "pitched " : "") + what +
+                               " is not symmetric about that plane: only a body cut by its own plane of symmetry may "
+                               "cross a symmetry side");
+      if (std::abs(origin - plane) > tol)
+        b.fail_at(at, key, "the " + extent + ", across the symmetry side " + side_name + " (" + names[m] + " = " +
+                               fmt(plane) + "), so it is a half model, but its " +
+                               (c.body.type == BodyType::wedge ? "keel" : "centre") + " is at " + names[m] + " = " +
+                               fmt(origin) + ", off the plane: put body.position's " + names[m] + " on " + fmt(plane) +
+                               ", or the mirror image overlaps the body");
+    }
+  }
+}
+
 }  // namespace
 
 // Every default is the member initialiser in solver/case.hpp: each key's fallback is the value
 // the struct already holds.
-Case parse_case(const std::string& text, const std::string& source) {
+Case parse_case(const std::string& text, const std::string& source, const std::string& case_dir) {
   TomlNode root;
   try {
     root = parse_toml(text, source);
@@ -278,17 +465,26 @@ Case parse_case(const std::string& text, const std::string& source) {
   {
     TableReader t = top.sub("case");
     c.name = t.string("name", c.name);
-    if (c.name.empty() || c.name.find_first_of("/\\ \t") != std::string::npos)
-      t.fail_at(t.node("name"), "name", "\"" + c.name + "\" must be non-empty, without spaces or slashes");
+    const std::string problem = run_name_problem(c.name);
+    if (!problem.empty())
+      t.fail_at(t.node("name"), "name",
+                "\"" + printable(c.name) + "\" " + problem +
+                    " (the run name is the default output folder runs/<name>: use letters, digits, _, - and ., "
+                    "not starting with ., at most " + std::to_string(max_run_name_length) + " characters)");
     c.description = t.string("description", c.description);
     t.finish();
   }
   {
     TableReader g = top.sub("grid");
-    if (!g.present()) top.fail_at(nullptr, "grid", "table [grid] with [grid.x], [grid.y], [grid.z] is required");
+    if (!g.present()) top.fail_missing("grid", "is required (a table [grid] with [grid.x], [grid.y], [grid.z])");
     const char* names[3] = {"x", "y", "z"};
-    for (int d = 0; d < 3; ++d) c.axis[d] = read_axis(g.sub(names[d]), names[d]);
+    long cells[3];
+    for (int d = 0; d < 3; ++d) {
+      if (!g.node(names[d])) g.fail_missing(names[d], std::string("is required (a table [grid.") + names[d] + "])");
+      c.axis[d] = read_axis(g.sub(names[d]), names[d], cells[d]);
+    }
     g.finish();
+    check_grid_size(g, cells);
   }
   {
     TableReader f = top.sub("fluids");
@@ -314,6 +510,12 @@ Case parse_case(const std::string& text, const std::string& source) {
         if (!(box.hi[d] > box.lo[d])) b.fail_at(b.node(names[d]), names[d], "must be [lo, hi] with hi > lo");
       }
       b.finish();
+      // A box that misses the domain adds no water: a unit or sign mistake, not an intention.
+      for (int d = 0; d < 3; ++d)
+        if (!(box.lo[d] < c.axis[d].hi && box.hi[d] > c.axis[d].lo))
+          b.fail_at(b.node(names[d]), names[d],
+                    "= [" + fmt(box.lo[d]) + ", " + fmt(box.hi[d]) + "] lies wholly outside the domain's " + names[d] +
+                        " = [" + fmt(c.axis[d].lo) + ", " + fmt(c.axis[d].hi) + "]: the box holds no water");
       for (const WaterBox& other : c.water.boxes) {
         bool overlap = true;
         for (int d = 0; d < 3; ++d) overlap = overlap && box.lo[d] < other.hi[d] && other.lo[d] < box.hi[d];
@@ -329,7 +531,14 @@ Case parse_case(const std::string& text, const std::string& source) {
     const std::array<BoundaryKind, 5> kinds{BoundaryKind::wall_no_slip, BoundaryKind::wall_free_slip,
                                             BoundaryKind::symmetry, BoundaryKind::velocity_inlet,
                                             BoundaryKind::pressure_outlet};
-    for (int s = 0; s < 6; ++s) c.boundaries.side[s] = b.choice(sides[s], c.boundaries.side[s], kinds);
+    for (int s = 0; s < 6; ++s) {
+      c.boundaries.side[s] = b.choice(sides[s], c.boundaries.side[s], kinds);
+      // An inlet fills its ghost cells with water below the level: without one there is nothing
+      // to say which part of the inflow is water.
+      if (c.boundaries.side[s] == BoundaryKind::velocity_inlet && !c.water.level)
+        b.fail_at(b.node(sides[s]), sides[s],
+                  "= \"velocity_inlet\" takes its volume fraction from [water] level, which is not given");
+    }
     b.finish();
   }
   {
@@ -349,7 +558,13 @@ Case parse_case(const std::string& text, const std::string& source) {
       body.height = b.number("height", body.height, 0, huge, true, true);
     } else if (body.type == BodyType::stl) {
       body.stl_file = b.string("file", body.stl_file);
-      if (body.stl_file.empty()) b.fail_at(b.node("file"), "file", "is required for type = \"stl\"");
+      if (!b.node("file")) b.fail_missing("file", "is required for type = \"stl\" (the STL file's path)");
+      if (body.stl_file.empty()) b.fail_at(b.node("file"), "file", "must not be empty (the STL file's path)");
+      // Relative to the case file, so that a case and its STL move together and run from any
+      // working folder; a case given as text alone keeps it relative to the working folder.
+      const std::filesystem::path stl(body.stl_file);
+      if (stl.is_relative() && !case_dir.empty()) body.stl_file = (std::filesystem::path(case_dir) / stl).string();
+      body.stl_file_line = b.node("file")->line;
     } else if (body.type == BodyType::cylinder) {
       body.radius = b.number("radius", body.radius, 0, huge, true, true);
     } else if (body.type == BodyType::elliptic_cylinder) {
@@ -368,12 +583,26 @@ Case parse_case(const std::string& text, const std::string& source) {
       body.position = triple(b, "position", body.position);
       body.pitch_deg = b.number("pitch_deg", body.pitch_deg, -90, 90);
       body.half_model = b.boolean("half_model", body.half_model);
+      if (body.half_model) {
+        // The half model is the half y >= 0 of a body symmetric about y = 0: the plane must be
+        // the domain's y_lo side and a symmetry condition there, or the halved mass and inertia
+        // belong to a body that is not the one simulated.
+        const double ylo = c.axis[1].lo, tol = 1e-9 * (c.axis[1].hi - c.axis[1].lo);
+        if (c.boundaries.side[2] != BoundaryKind::symmetry)
+          b.fail_at(b.node("half_model"), "half_model",
+                    std::string("= true needs [boundary] y_lo = \"symmetry\" (the plane y = 0), not \"") +
+                        to_string(c.boundaries.side[2]) + "\"");
+        if (std::abs(ylo) > tol)
+          b.fail_at(b.node("half_model"), "half_model",
+                    "= true needs the domain to start at the symmetry plane y = 0, not at grid.y.lo = " + fmt(ylo));
+      }
       auto am = b.numbers("added_mass", 6);
       for (size_t a = 0; a < am.size(); ++a) {
         if (am[a] < 0) b.fail_at(b.node("added_mass"), "added_mass", "must not be negative");
         body.added_mass[a] = am[a];
       }
       body.max_acceleration = b.number("max_acceleration", body.max_acceleration, 0, huge, true);
+      check_body_in_domain(b, c);
       std::set<std::string> names;
       for (TableReader pr : b.subs("probes")) {
         Probe probe;
@@ -383,8 +612,9 @@ Case parse_case(const std::string& text, const std::string& source) {
           if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'))
             pr.fail_at(pr.node("name"), "name", "\"" + probe.name + "\": use letters, digits and _ only");
         if (!names.insert(probe.name).second) pr.fail_at(pr.node("name"), "name", "\"" + probe.name + "\" is used twice");
-        if (!pr.node("position")) pr.fail_at(nullptr, "position", "is required ([x, y, z] in m)");
+        if (!pr.node("position")) pr.fail_missing("position", "is required ([x, y, z] in m)");
         probe.position = triple(pr, "position", probe.position);
+        probe.line = pr.node("position")->line;
         pr.finish();
         body.probes.push_back(probe);
       }
@@ -529,11 +759,25 @@ std::vector<std::string> changed_case_keys(const std::string& before, const std:
 }
 
 Case load_case(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    // An ifstream opens a folder on Linux and reads nothing, which parsed as an empty case
+    // ("[grid] is required"); a run folder given for its case is the likely mistake.
+    std::string inside;
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(path, ec))
+      if (e.path().extension() == ".toml" && n++ < 3) inside += (inside.empty() ? "" : ", ") + e.path().filename().string();
+    throw CaseError(path + ": is a folder, not a case file" +
+                    (inside.empty() ? std::string(" (give the .toml file)") : " (it holds " + inside + ")"));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CaseError(path + ": cannot open the case file");
   std::ostringstream s;
   s << in.rdbuf();
-  return parse_case(s.str(), path);
+  if (!in.good() && !in.eof()) throw CaseError(path + ": cannot read the case file");
+  // A case in the working folder has no folder to join: its STL path stays as written.
+  return parse_case(s.str(), path, fs::path(path).parent_path().string());
 }
 
 }  // namespace plunge::solver

@@ -53,6 +53,7 @@ const char* to_string(BodyType t);
 struct Probe {
   std::string name;                         // history column p_<name>
   std::array<double, 3> position{0, 0, 0};  // m, inertial at t = 0 (the case's coordinates)
+  int line = 0;                             // of its position in the case file (for messages)
 };
 
 struct Body {
@@ -62,7 +63,8 @@ struct Body {
   double beta_left_deg = 0;       // asymmetric wedge
   double beta_right_deg = 0;      // asymmetric wedge
   double height = 0;              // m, asymmetric wedge
-  std::string stl_file;           // stl
+  std::string stl_file;           // stl: as given, or joined to the case file's folder when relative
+  int stl_file_line = 0;          // of `file` in the case file (for messages)
   double radius = 0;              // m, cylinder (axis along y through the body origin)
   std::array<double, 2> semi_axes{0, 0};  // m, elliptic cylinder: along body x, along body z
   double mass = 0;                // kg (kg/m in 2D)
@@ -170,7 +172,10 @@ struct Case {
 };
 
 // Parses a case. `source_name` is used in messages. Throws CaseError naming file:line and key.
-Case parse_case(const std::string& toml_text, const std::string& source_name);
+// A relative [body] file is taken relative to `case_dir` when it is given (load_case gives the
+// case file's folder), else to the working folder.
+Case parse_case(const std::string& toml_text, const std::string& source_name, const std::string& case_dir = "");
+// Reads and parses a case file; a folder, an unreadable file or a bad case is a CaseError.
 Case load_case(const std::string& path);
 
 // The keys whose values differ between two case texts ("time.dt", "grid.x.zones[0].spacing"; a

@@ -21,7 +21,7 @@ enum class Range { interior, with_ghosts, x_faces, y_faces, z_faces };
 
 class Grid {
  public:
-  static constexpr int ghosts = 2;  // second-order upwind reaches two cells upstream
+  static constexpr int ghosts = grid_ghost_layers;  // second-order upwind reaches two cells upstream
 
   Grid(const AxisSpec& x, const AxisSpec& y, const AxisSpec& z);
 

@@ -21,6 +21,34 @@ namespace fs = std::filesystem;
 Simulation::Simulation(const Case& c)
     : case_(c), grid_(c.axis[0], c.axis[1], c.axis[2]), fields_(grid_) {}
 
+CaseCheck Simulation::check(const Case& c) {
+  CaseCheck r;
+  r.memory = estimate_memory(c);
+  const Grid grid(c.axis[0], c.axis[1], c.axis[2]);  // the 1-D metric only
+  if (c.body.type == BodyType::none && c.motion.mode == MotionMode::fixed) return r;
+  // The body's checks need its cut cells: one cell and one face field (4 doubles a cell of the
+  // run's ~75), and an STL body's lattice. When even that would not fit, say so rather than swap.
+  const MemoryEstimate& m = r.memory;
+  double geometry = 8 * 4 * m.padded_cells;
+  if (c.body.type == BodyType::stl) geometry += 8 * 2 * 8 * m.padded_cells;
+  const double physical = physical_memory_bytes();
+  if (physical > 0 && geometry > physical / 2) {
+    r.body = "not checked: its geometry fields alone would take " + format_bytes(geometry);
+    return r;
+  }
+  const CellField fluid_fraction = grid.make_cell_field("check::fluid_fraction");
+  const FaceField aperture = grid.make_face_field("check::aperture");
+  const BodyMotion body(grid, c, fluid_fraction, aperture);
+  r.body_checked = true;
+  std::ostringstream s;
+  const auto& geo = body.geometry();
+  s << to_string(c.body.type) << ": " << geo.cut_cells << " cut cells, " << geo.solid_cells << " solid, "
+    << geo.small_cells << " small; volume " << geo.body_volume / body.span() << (grid.is_2d() ? " m^2" : " m^3");
+  if (!body.probe_names().empty()) s << "; probes on the surface: " << body.probe_names().size();
+  r.body = s.str();
+  return r;
+}
+
 void Simulation::initialise() {
   ProfilingRegion region("plunge::initialise");
   Kokkos::View<kernels::WaterBoxDevice*, MemSpace> boxes("init::water_boxes", case_.water.boxes.size());
@@ -332,12 +360,14 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
   if (restart && !fs::exists(fs::path(run_dir) / "checkpoint.h5"))
     throw std::runtime_error((fs::path(run_dir) / "checkpoint.h5").string() +
                              ": no checkpoint to restart from (a run writes one every checkpoint_interval)");
+  // The body's checks (inside the grid, the probes on it, the STL file) come before the run
+  // folder exists: a case refused there leaves nothing behind.
+  initialise();
   std::unique_ptr<RunLock> lock;
   if (write) {
     fs::create_directories(run_dir);
     lock = std::make_unique<RunLock>(run_dir);
   }
-  initialise();
   const double volume0 = water_volume();
 
   if (body_) {

@@ -7,6 +7,7 @@
 #include "solver/fields.hpp"
 #include "solver/flow_solver.hpp"
 #include "solver/grid.hpp"
+#include "solver/memory_estimate.hpp"
 #include "solver/output.hpp"
 
 #include <cmath>
@@ -23,9 +24,24 @@ class DivergenceError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What `plunge run --check` finds without running: the grid, the memory a run would take, and
+// the body placed in the grid as a run places it.
+struct CaseCheck {
+  MemoryEstimate memory;
+  bool body_checked = false;  // false: no body, or its geometry fields would not fit in memory
+  std::string body;           // "wedge: 1234 cut cells, ..." when checked
+};
+
 class Simulation {
  public:
+  // Builds the grid and allocates the flow fields (CaseCheck::memory says how much).
   explicit Simulation(const Case& c);
+
+  // Every check a run makes before its first step (the grid, the body inside the domain and
+  // cut by it, the probes on its surface, the rigid body's settings), with the geometry fields
+  // alone: the flow fields and the solver's workspaces are not allocated. Throws what the run
+  // would throw.
+  static CaseCheck check(const Case& c);
 
   const Case& config() const { return case_; }
   const Grid& grid() const { return grid_; }

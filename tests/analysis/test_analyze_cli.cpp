@@ -275,10 +275,14 @@ TEST(AnalyzeCli, TheoryCommandPrintsBothForms) {
   EXPECT_EQ(asym.status, 0) << asym.err;
   EXPECT_EQ(asym.out.front(), '{') << asym.out;
   EXPECT_NE(asym.out.find("\"gamma_source\": \"paper_fit\""), std::string::npos) << asym.out;
-  // Outside the fit's range: a warning on stderr, still the values.
+  // Outside the fit's range the fit is no prediction (it falls below 1 at 49.8 deg): refused
+  // without a pile-up coefficient, evaluated with one.
   const auto wide = run_plunge("theory --deadrise 55 --mass 4.6842 --v0 5.5", dir);
-  EXPECT_EQ(wide.status, 0);
-  EXPECT_NE(wide.err.find("warning"), std::string::npos) << wide.err;
+  EXPECT_NE(wide.status, 0);
+  EXPECT_NE(wide.err.find("outside [10, 30] deg"), std::string::npos) << wide.err;
+  EXPECT_EQ(wide.out.find("a_zmax"), std::string::npos) << wide.out;
+  const auto given = run_plunge("theory --deadrise 55 --mass 4.6842 --v0 5.5 --pile-up 1.2", dir);
+  EXPECT_EQ(given.status, 0) << given.err;
 #endif
 }
 

@@ -67,9 +67,11 @@ TEST(CaseFile, AirCourantBoundMustBeTheLooserOne) {
 
 TEST(CaseFile, UnknownKeyNamesFileLineAndKey) {
   EXPECT_EQ(error_of(with("cells = 10\n[grid.y]", "cell = 10\n[grid.y]")),
-            "bad.toml:6: grid.x.cell: unknown key (known here: cells, hi, lo, max_spacing, stretch_ratio, zones)");
+            "bad.toml:6: grid.x.cell: unknown key; did you mean cells? (known here: cells, hi, lo, max_spacing, "
+            "stretch_ratio, zones)");
   EXPECT_EQ(error_of(std::string(good) + "[solverr]\nx = 1\n"),
-            "bad.toml:18: solverr: unknown key (known here: body, boundary, case, fluids, grid, motion, output, solver, time, water)");
+            "bad.toml:18: solverr: unknown key; did you mean solver? (known here: body, boundary, case, fluids, grid, "
+            "motion, output, solver, time, water)");
 }
 
 TEST(CaseFile, WrongTypeIsAnError) {
