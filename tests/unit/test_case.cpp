@@ -143,3 +143,25 @@ TEST(Cli, BadCaseExitsNonZeroAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }
+
+TEST(CaseFile, RelativeStlPathIsTakenFromTheCaseFilesFolder) {
+  // A case and its STL move together: a relative [body] file is joined to the case file's folder
+  // by load_case, whatever the working folder; a case given as text keeps it as written.
+  const std::string body = "[body]\ntype = \"stl\"\nfile = \"parts/hull.stl\"\nmass = 1\n";
+  EXPECT_EQ(parse_case(std::string(good) + body, "text").body.stl_file, "parts/hull.stl");
+  const fs::path dir = fs::temp_directory_path() / ("plunge_case_dir_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "cases");
+  std::ofstream(dir / "cases" / "hull.toml") << good << body;
+  EXPECT_EQ(load_case((dir / "cases" / "hull.toml").string()).body.stl_file, (dir / "cases" / "parts/hull.stl").string());
+  std::ofstream(dir / "cases" / "abs.toml") << good << "[body]\ntype = \"stl\"\nfile = \"/srv/hull.stl\"\nmass = 1\n";
+  EXPECT_EQ(load_case((dir / "cases" / "abs.toml").string()).body.stl_file, "/srv/hull.stl");
+  // A folder given as the case says so.
+  try {
+    load_case((dir / "cases").string());
+    ADD_FAILURE() << "a folder was read as a case";
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("cases: is a folder, not a case file (it holds "), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
