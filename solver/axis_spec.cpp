@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -56,6 +57,20 @@ double target_spacing(const AxisSpec& a, double x) {
 
 }  // namespace
 
+namespace {
+// Nodes must increase strictly: an extent of a few rounding steps of lo shared by several cells
+// gives cells of zero width (found by fuzz/fuzz_case.cpp: lo = 1, hi = 1.0000000000000002, 4 cells).
+void check_increasing(const std::vector<double>& nodes, const AxisSpec& a, const std::string& axis) {
+  for (size_t i = 1; i < nodes.size(); ++i)
+    if (!(nodes[i] > nodes[i - 1])) {
+      char range[64];
+      std::snprintf(range, sizeof range, "[%.17g, %.17g]", a.lo, a.hi);
+      axis_error(axis, std::string(range) + " is too short for " + std::to_string(nodes.size() - 1) + " cells: cell " +
+                           std::to_string(i) + " has no width in double precision");
+    }
+}
+}  // namespace
+
 std::vector<double> build_axis_nodes(const AxisSpec& a, const std::string& axis) {
   validate(a, axis);
   const double length = a.hi - a.lo;
@@ -64,6 +79,7 @@ std::vector<double> build_axis_nodes(const AxisSpec& a, const std::string& axis)
     nodes.resize(a.cells + 1);
     for (int i = 0; i <= a.cells; ++i) nodes[i] = a.lo + length * i / a.cells;
     nodes.back() = a.hi;
+    check_increasing(nodes, a, axis);
     return nodes;
   }
   // s(x) = integral of 1/h by the trapezoid rule on a fine mesh; h is piecewise linear, so this
@@ -98,6 +114,7 @@ std::vector<double> build_axis_nodes(const AxisSpec& a, const std::string& axis)
     nodes[i] = a.lo + length * (m + w) / fine;
   }
   nodes[n] = a.hi;
+  check_increasing(nodes, a, axis);
   return nodes;
 }
 
