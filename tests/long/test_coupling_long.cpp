@@ -1,7 +1,7 @@
 // Coupling validations too long for CI (label `long`; docs/bodies.md, section 5):
 //  - the Yettou drop on 4 mm cells to 20 ms (tests/unit/yettou_cases.hpp), the CI size,
-//    which takes about 15 minutes on two threads: its step follows the air squeezed out from under
-//    the wedge (39 m/s at Courant 0.29 before contact). A heavy-to-light transition nobody tuned
+//    which took 55 minutes on a shared machine (session 8: 3285 s, 675 steps): its step follows
+//    the air squeezed out from under the wedge (39 m/s at Courant 0.29 before contact). A heavy-to-light transition nobody tuned
 //    (the added mass passes the body's at 16 ms), with no coupling key. Over the measured points
 //    to 8.59 ms the rms difference must be at most 0.10 m/s (the bound), the run must not
 //    be stopped by the guard, and the last outer residual must stay below 10 x outer_tolerance;
