@@ -5,7 +5,7 @@
 //    (the added mass passes the body's at 16 ms), with no coupling key. Over the measured points
 //    to 8.59 ms the rms difference must be at most 0.10 m/s (the issue's bound), the run must not
 //    be stopped by the guard, and the last outer residual must stay below 10 x outer_tolerance;
-//  - the asymmetric wedge light in pitch against a strongly coupled run (two runs, 9 minutes);
+//  - the asymmetric wedge light in pitch against a strongly coupled run (two runs, 71 s);
 //  - the light wedge: the 20-degree free fall at a tenth of its mass on 0.158 mm cells, against
 //    momentum theory until the added mass is 5 times the body's.
 #include "bodies/rigid_body.hpp"
@@ -90,16 +90,18 @@ double sup_error(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 TEST(CouplingLong, AsymmetricWedgeLightInPitchMatchesAStronglyCoupledRun) {
-  // A free-surface case with rotation: the pitch inertia, 2.5e-6 kg m^2 per metre, is a tenth of
+  // A free-surface case with rotation: the pitch inertia, 5.75e-5 kg m^2 per metre, is a tenth of
   // the added pitch inertia about the keel that the solver computes at the run's end (checked
-  // below, within [1/14, 1/7]), so the pitch passes from heavier to ten times lighter than its
-  // added inertia through the impact, with the heave-pitch cross terms of an asymmetric body.
+  // below, within [1/14, 1/7]; 5.75e-4 in a run at 2.5e-6, session 9), so the pitch passes from
+  // heavier to ten times lighter than its added inertia through the impact, with the heave-pitch
+  // cross terms of an asymmetric body. (At 2.5e-6, an added-to-own ratio of 230, the same checks
+  // gave theta within 0.13% and a_z within 0.85% of the strongly coupled run.)
   // theta(t) and a_z(t) with the case's outer loop (6 iterations, 1e-3) must be within 2% (of
   // their largest values) of the same run with max_outer = 50 and outer_tolerance = 1e-5 at the
   // same dt, the strongly coupled reference (the issue asks 1e-6, which this outer loop does
   // not reach: it stalls near 2e-5 before contact, and the divergence guard then stops the
   // reference run at step 3 as it should, 3 steps above 10 x outer_tolerance).
-  const double inertia = 2.5e-6;
+  const double inertia = 5.75e-5;
   const Motion loose = run_motion(asymmetric_free_case(inertia, 6, 1e-3));
   const Motion strong = run_motion(asymmetric_free_case(inertia, 50, 1e-5));
   ASSERT_EQ(loose.theta.size(), strong.theta.size());
