@@ -11,6 +11,15 @@ endif()
 option(PLUNGE_ENABLE_TESTS "Build the GoogleTest suite" ON)
 option(PLUNGE_ENABLE_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(PLUNGE_ENABLE_KERNEL_CHECK "Build tests/cuda/all_kernels.cpp, which calls every kernel once" ON)
+option(PLUNGE_SANITIZE "AddressSanitizer and UndefinedBehaviorSanitizer (float-cast-overflow too) on plunge's own code" OFF)
+
+if(PLUNGE_SANITIZE)
+  # Everything this project compiles; the prebuilt Kokkos stays uninstrumented (ASan allows that).
+  # Any UB report stops the program, so a test fails on it (scripts/test.sh --sanitize).
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
 
 # Kokkos >= 3.4: the OpenMP backend by default (scripts/bootstrap.sh builds one); a user's own
 # CUDA/HIP Kokkos comes in through -DKokkos_ROOT=... With a CUDA Kokkos and CMAKE_CXX_COMPILER a

@@ -12,6 +12,10 @@ if [ "$backend" = cuda ]; then
   build=${PLUNGE_BUILD_DIR:-$root/build-cuda}
   export PATH="${CUDA_HOME:-/usr/local/cuda}/bin:$PATH"
   options=(-DPLUNGE_ENABLE_TESTS=OFF -DPLUNGE_ENABLE_BENCH=OFF -DPLUNGE_ENABLE_KERNEL_CHECK=ON)
+elif [ -n "${PLUNGE_SANITIZE:-}" ]; then
+  # scripts/test.sh --sanitize: ASan + UBSan in build-sanitize/, no benchmarks.
+  build=${PLUNGE_BUILD_DIR:-$root/build-sanitize}
+  options=(-DPLUNGE_SANITIZE=ON -DPLUNGE_ENABLE_BENCH=OFF)
 else
   build=${PLUNGE_BUILD_DIR:-$root/build}
 fi

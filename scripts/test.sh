@@ -2,8 +2,22 @@
 # The default test suite: installs what is missing, builds, runs every test not labelled `long`,
 # one at a time with 2 OpenMP threads (two multithreaded tests on 2 cores slow each other down).
 # Long validations: scripts/test.sh -L long
+# --sanitize [CTEST ARGS]: the same suite built with AddressSanitizer and UndefinedBehaviorSanitizer
+# in build-sanitize/ (CMake option PLUNGE_SANITIZE), one OpenMP thread, leaks checked; any report
+# fails its test. Without CTEST ARGS the two long wedge tests of the default suite are left out.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+if [ "${1:-}" = --sanitize ]; then
+  shift
+  export PLUNGE_SANITIZE=1 PLUNGE_BUILD_DIR=${PLUNGE_BUILD_DIR:-$root/build-sanitize}
+  bash "$root/scripts/build.sh"
+  export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  cd "$PLUNGE_BUILD_DIR"
+  if [ $# -eq 0 ]; then set -- -LE long -E "^WedgeEntry\\."; fi
+  exec ctest --output-on-failure -j1 "$@"
+fi
 bash "$root/scripts/build.sh"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} OMP_PROC_BIND=${OMP_PROC_BIND:-false}
 cd "${PLUNGE_BUILD_DIR:-$root/build}"
