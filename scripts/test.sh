@@ -14,6 +14,7 @@ if [ "${1:-}" = --sanitize ]; then
   export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp}
   cd "$PLUNGE_BUILD_DIR"
   if [ $# -eq 0 ]; then set -- -LE long -E "^WedgeEntry\\."; fi
   exec ctest --output-on-failure -j1 "$@"
