@@ -1,5 +1,6 @@
 // Run history readers (see history.hpp for the formats).
 #include "analysis/history.hpp"
+#include "solver/printable.hpp"
 
 #include <hdf5.h>
 
@@ -48,24 +49,9 @@ void split_header(const std::string& field, std::string& name, std::string& unit
   unit = trim(field.substr(open + 1, close == std::string::npos ? std::string::npos : close - open - 1));
 }
 
-// A name or a field from a file, safe to print: bytes outside printable ASCII as \xHH, at most
-// 40 characters (the same rule as solver/printable.hpp, which analysis/ does not include).
-std::string shown(const std::string& s) {
-  std::string out;
-  std::size_t n = 0;
-  for (; n < s.size() && out.size() < 40; ++n) {
-    const unsigned char c = static_cast<unsigned char>(s[n]);
-    if (c < 0x20 || c >= 0x7f || c == '\\') {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02X", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  if (n < s.size()) out += "... (" + std::to_string(s.size()) + " bytes)";
-  return out;
-}
+// A name or a field from a file, safe to print: plunge::printable (solver/printable.hpp, a
+// header of the standard library alone, so analysis/ still links nothing of the solver).
+std::string shown(const std::string& s) { return plunge::printable(s); }
 
 // The first byte no text file holds (a NUL, a control character other than white space), or npos.
 std::size_t first_binary_byte(const std::string& bytes) {
