@@ -9,15 +9,28 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(PLUNGE_ENABLE_TESTS "Build the GoogleTest suite" ON)
+option(PLUNGE_ENABLE_LONG_TESTS "Build tests/long (ctest label long) with the suite" ON)
 option(PLUNGE_ENABLE_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(PLUNGE_ENABLE_KERNEL_CHECK "Build tests/cuda/all_kernels.cpp, which calls every kernel once" ON)
 option(PLUNGE_SANITIZE "AddressSanitizer and UndefinedBehaviorSanitizer (float-cast-overflow too) on plunge's own code" OFF)
+option(PLUNGE_WERROR "Compiler warnings are errors (CI's sanitized build sets it)" OFF)
+
+# OpenMP threads per test (ctest's ENVIRONMENT): two, one test at a time, on CI's two cores; the
+# sanitized suite runs one test per core with one thread each (scripts/test.sh --sanitize).
+if(PLUNGE_SANITIZE)
+  set(PLUNGE_TEST_ENVIRONMENT "OMP_NUM_THREADS=1;OMP_PROC_BIND=false")
+else()
+  set(PLUNGE_TEST_ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
+endif()
 
 if(PLUNGE_SANITIZE)
   # Everything this project compiles; the prebuilt Kokkos stays uninstrumented (ASan allows that).
   # Any UB report stops the program, so a test fails on it (scripts/test.sh --sanitize).
+  # -O2 and line tables only (-g1): about half the compile time of -O3 -g (37.6 s against 21.4 s
+  # for solver/flow_solver.cpp, session 10), which is most of this build's cost in CI.
+  string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
@@ -27,6 +40,17 @@ endif()
 # commands carry -DKOKKOS_DEPENDENCE) through kokkos_launch_compiler to nvcc_wrapper; targets that
 # don't (plunge_host, plunge_analysis) stay with the host compiler.
 find_package(Kokkos 3.4 REQUIRED)
+
+# -Wall -Wextra on every file this project compiles with the host compiler. The dependencies'
+# headers come in through imported targets, so as system headers: their warnings stay out. A CUDA
+# build leaves the flags out: nvcc_wrapper would hand them to nvcc's device pass, which warns on
+# Kokkos' and Eigen's own code.
+if(NOT Kokkos_ENABLE_CUDA AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
+  if(PLUNGE_WERROR)
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+  endif()
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus 3 REQUIRED)
@@ -101,6 +125,6 @@ if(PLUNGE_ENABLE_KERNEL_CHECK)
   target_link_libraries(plunge_all_kernels PRIVATE plunge_core)
   if(PLUNGE_ENABLE_TESTS AND NOT Kokkos_ENABLE_CUDA)
     add_test(NAME KernelCheck.AllKernelsRun COMMAND plunge_all_kernels)
-    set_tests_properties(KernelCheck.AllKernelsRun PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
+    set_tests_properties(KernelCheck.AllKernelsRun PROPERTIES ENVIRONMENT "${PLUNGE_TEST_ENVIRONMENT}")
   endif()
 endif()

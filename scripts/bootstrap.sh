@@ -40,21 +40,9 @@ PACKAGES=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev libgtest-de
           libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
           libplplot-dev plplot-driver-cairo python3-h5py dpkg-dev xz-utils)
 
-missing=()
-for p in "${PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  if [ "$(id -u)" != 0 ]; then
-    log "missing Debian packages: ${missing[*]}; run this script as root or install them"; exit 1
-  fi
-  log "installing Debian packages: ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq >&2
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
-else
-  log "Debian packages present"
-fi
+# shellcheck source=scripts/packages.sh
+source "$root/scripts/packages.sh"
+ensure_packages "${PACKAGES[@]}"
 
 # A Kokkos is suitable when its installed KokkosCore_config.h enables OpenMP, CUDA or HIP
 # (PLUNGE_BACKEND=cuda: CUDA).

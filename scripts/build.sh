@@ -13,15 +13,19 @@ if [ "$backend" = cuda ]; then
   export PATH="${CUDA_HOME:-/usr/local/cuda}/bin:$PATH"
   options=(-DPLUNGE_ENABLE_TESTS=OFF -DPLUNGE_ENABLE_BENCH=OFF -DPLUNGE_ENABLE_KERNEL_CHECK=ON)
 elif [ -n "${PLUNGE_SANITIZE:-}" ]; then
-  # scripts/test.sh --sanitize: ASan + UBSan in build-sanitize/, no benchmarks.
+  # scripts/test.sh --sanitize: ASan + UBSan in build-sanitize/, warnings as errors (so that CI
+  # keeps -Wall -Wextra clean), no benchmarks or long tests.
   build=${PLUNGE_BUILD_DIR:-$root/build-sanitize}
-  options=(-DPLUNGE_SANITIZE=ON -DPLUNGE_ENABLE_BENCH=OFF)
+  options=(-DPLUNGE_SANITIZE=ON -DPLUNGE_WERROR=ON -DPLUNGE_ENABLE_BENCH=OFF -DPLUNGE_ENABLE_LONG_TESTS=OFF)
 else
   build=${PLUNGE_BUILD_DIR:-$root/build}
 fi
 kokkos_line=$(bash "$root/scripts/bootstrap.sh" | tail -n 1)
 kokkos_root=${kokkos_line#KOKKOS_ROOT=}
-if [ ! -f "$build/CMakeCache.txt" ] || ! grep -q "^Kokkos_ROOT:PATH=$kokkos_root\$" "$build/CMakeCache.txt"; then
+# Configured when new, when the Kokkos changed, and always for the CUDA and sanitized builds, so
+# that their options reach a build folder made before them (a few seconds; nothing is rebuilt).
+if [ ! -f "$build/CMakeCache.txt" ] || ! grep -q "^Kokkos_ROOT:PATH=$kokkos_root\$" "$build/CMakeCache.txt" ||
+   [ ${#options[@]} -gt 0 ]; then
   echo "[build] configuring $build with Kokkos from $kokkos_root" >&2
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DKokkos_ROOT:PATH="$kokkos_root" \
     ${options[@]+"${options[@]}"} >&2

@@ -38,28 +38,18 @@ case "${1:-}" in
   *) seconds=$1 ;;
 esac
 
-# --- packages: the pattern of scripts/bootstrap.sh ---
+# --- packages (scripts/packages.sh, as scripts/bootstrap.sh) ---
 PACKAGES=(clang libclang-rt-dev libtomlplusplus-dev)
-missing=()
-for p in "${PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  if [ "$(id -u)" != 0 ]; then
-    log "missing Debian packages: ${missing[*]}; run this script as root or install them"; exit 1
-  fi
-  log "installing Debian packages: ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq >&2
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
-fi
+# shellcheck source=scripts/packages.sh
+source "$root/scripts/packages.sh"
+ensure_packages "${PACKAGES[@]}"
 runtime="$("$CXX" -print-resource-dir)/lib/linux/libclang_rt.fuzzer-$(uname -m).a"
 [ -f "$runtime" ] || { log "no libFuzzer runtime at $runtime (Debian: libclang-rt-dev)"; exit 1; }
 
 # --- build ---
 # shellcheck disable=SC2054  # commas inside one flag
 SAN=(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-CXXFLAGS=(-std=c++17 -O1 -g "${SAN[@]}" -I"$root")
+CXXFLAGS=(-std=c++17 -O1 -g -Wall -Wextra "${SAN[@]}" -I"$root")
 mkdir -p "$build/obj"
 
 # Rebuilds OBJ when it is missing or older than its source, a header it includes, or this script.

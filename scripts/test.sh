@@ -3,8 +3,11 @@
 # one at a time with 2 OpenMP threads (two multithreaded tests on 2 cores slow each other down).
 # Long validations: scripts/test.sh -L long
 # --sanitize [CTEST ARGS]: the same suite built with AddressSanitizer and UndefinedBehaviorSanitizer
-# in build-sanitize/ (CMake option PLUNGE_SANITIZE), one OpenMP thread, leaks checked; any report
-# fails its test. Without CTEST ARGS the two long wedge tests of the default suite are left out.
+# in build-sanitize/ (CMake option PLUNGE_SANITIZE) and warnings as errors, one OpenMP thread per
+# test and one test per core, leaks checked; any report fails its test. Without CTEST ARGS, the
+# subset CI runs: the default suite without its two wedge validations and the free-fall restart
+# (the three longest tests, 4-7 minutes each under the sanitizers: the same code paths as the
+# shorter runs kept).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 if [ "${1:-}" = --sanitize ]; then
@@ -16,8 +19,8 @@ if [ "${1:-}" = --sanitize ]; then
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp}
   cd "$PLUNGE_BUILD_DIR"
-  if [ $# -eq 0 ]; then set -- -LE long -E "^WedgeEntry\\."; fi
-  exec ctest --output-on-failure -j1 "$@"
+  if [ $# -eq 0 ]; then set -- -LE long -E "^(WedgeEntry\\.|Restart\\.FreeFall)"; fi
+  exec ctest --output-on-failure -j"$(nproc)" "$@"
 fi
 bash "$root/scripts/build.sh"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} OMP_PROC_BIND=${OMP_PROC_BIND:-false}

@@ -5,6 +5,7 @@
 //    (the added mass passes the body's at 16 ms), with no coupling key. Over the measured points
 //    to 8.59 ms the rms difference must be at most 0.10 m/s (the issue's bound), the run must not
 //    be stopped by the guard, and the last outer residual must stay below 10 x outer_tolerance;
+//  - the same drop on 2 mm cells to 40 ms after contact, every measured point (about 2 h);
 //  - the asymmetric wedge light in pitch against a strongly coupled run (two runs, 71 s);
 //  - the light wedge: the 20-degree free fall at a tenth of its mass on 0.158 mm cells, against
 //    momentum theory until the added mass is 5 times the body's.
@@ -28,10 +29,31 @@ TEST(CouplingLong, YettouDropFollowsTheMeasuredVelocityOn4mmCells) {
   const solver::Case c = solver::load_case(std::string(PLUNGE_SOURCE_DIR) + "/cases/yettou_drop_half.toml");
   const validation::YettouRun r = validation::run_yettou(c);  // throws DivergenceError if the guard stops it
   ASSERT_FALSE(std::isnan(r.contact));
+  // The measured drop's initial condition: 5.05 m/s when the keel reaches the water.
+  EXPECT_NEAR(r.v_contact, 5.05, 0.002);
   const validation::YettouErrors e = validation::compare_yettou(r, 8.6, "4 mm");
   validation::compare_yettou(r, 20, "4 mm, to 20 ms (not checked)");
   EXPECT_EQ(e.points, 5);
   EXPECT_LE(e.rms, 0.10);
+  EXPECT_LT(r.worst_outer, 10.0);
+}
+
+TEST(CouplingLong, YettouDropFollowsTheMeasuredVelocityOn2mmCellsTo40ms) {
+  // The issue's fine run: 2 mm cells over the same region, to 40 ms after contact, every measured
+  // point. Bounds: rms at most 0.19 m/s and largest at most 0.40 m/s, where a 2D OpenFOAM interFoam
+  // run of this drop gives 0.174 and 0.369 on these points (the issue). About 2 h on two threads.
+  solver::Case c = solver::load_case(std::string(PLUNGE_SOURCE_DIR) + "/cases/yettou_drop_half.toml");
+  c.axis[0].zones.at(0).spacing = 0.002;
+  c.axis[2].zones.at(0).spacing = 0.002;
+  c.time.end = 0.0408;
+  c.output.snapshot_interval = 0;
+  const validation::YettouRun r = validation::run_yettou(c);
+  ASSERT_FALSE(std::isnan(r.contact));
+  EXPECT_NEAR(r.v_contact, 5.05, 0.002);
+  const validation::YettouErrors e = validation::compare_yettou(r, 40, "2 mm, to 40 ms");
+  EXPECT_EQ(e.points, 10);
+  EXPECT_LE(e.rms, 0.19);
+  EXPECT_LE(e.worst, 0.40);
   EXPECT_LT(r.worst_outer, 10.0);
 }
 

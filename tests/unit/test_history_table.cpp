@@ -50,7 +50,9 @@ std::string refusal(const HistoryRow& row) {
   } catch (const std::logic_error& e) {
     message = e.what();
   }
-  if (message != "(no exception)") EXPECT_EQ(h.rows(), 1u);  // a refused row is not kept
+  if (message != "(no exception)") {
+    EXPECT_EQ(h.rows(), 1u);  // a refused row is not kept
+  }
   fs::remove_all(dir);
   return message;
 }

@@ -101,17 +101,19 @@ void expect_identical_runs(const fs::path& ref, const fs::path& run, const std::
   const std::vector<std::string> cells{"alpha", "p", "density", "viscosity", "k", "omega", "mu_t", "fluid_fraction"};
   for (const std::string& f : cells)
     EXPECT_TRUE(same_bits(h5::read_doubles(a, "cells/" + f), h5::read_doubles(b, "cells/" + f))) << label << ": " << f;
-  for (const std::string& f : {"velocity", "velocity_old", "aperture", "outlet_pressure_held"})
+  const std::vector<std::string> faces{"velocity", "velocity_old", "aperture", "outlet_pressure_held"};
+  for (const std::string& f : faces)
     for (const char* d : {"_x", "_y", "_z"}) {
-      const std::string group = std::string(f) == "outlet_pressure_held" ? "solver/" : "faces/";
+      const std::string group = f == "outlet_pressure_held" ? "solver/" : "faces/";
       EXPECT_TRUE(same_bits(h5::read_doubles(a, group + f + d), h5::read_doubles(b, group + f + d)))
           << label << ": " << f << d;
     }
-  if (h5::exists(a, "body"))
+  if (h5::exists(a, "body")) {
     for (const char* f : {"position", "velocity", "attitude_wxyz", "angular_velocity", "acceleration",
                           "angular_acceleration", "force", "moment", "fluid_response"})
       EXPECT_TRUE(same_bits(h5::read_doubles(a, std::string("body/") + f), h5::read_doubles(b, std::string("body/") + f)))
           << label << ": body " << f;
+  }
   EXPECT_EQ(snapshot_steps(ref), snapshot_steps(run)) << label;
 }
 
@@ -144,8 +146,9 @@ void check_restarts(const std::string& name, const std::string& case_text, bool 
     ASSERT_EQ(resumed.exit_code, 0) << k.label << ": " << resumed.log;
     EXPECT_NE(resumed.log.find("restarted from"), std::string::npos) << resumed.log;
     // Killed inside the write of c2's checkpoint: the run goes on from c1's.
-    if (k.env.find("IN_CHECKPOINT") != std::string::npos)
+    if (k.env.find("IN_CHECKPOINT") != std::string::npos) {
       EXPECT_NE(resumed.log.find("at step " + std::to_string(c1) + ","), std::string::npos) << resumed.log;
+    }
     expect_identical_runs(ref, run, name + ", killed " + k.label);
   }
   fs::remove_all(dir);

@@ -32,6 +32,7 @@ struct YettouRun {
   std::vector<double> t, keel, v;  // per step: time [s], keel height above the level [m], -v_z [m/s]
   double worst_outer = 0;          // largest last-outer residual / outer_tolerance over the steps
   double contact = std::nan("");   // interpolated time of the keel's crossing [s]
+  double v_contact = std::nan("");  // -v_z then [m/s]: the measured drop's 5.05 m/s
   long steps = 0;
   double wall_seconds = 0;
 };
@@ -54,7 +55,9 @@ inline YettouRun run_yettou(const solver::Case& c) {
   r.steps = sim.step();
   for (size_t n = 1; n < r.t.size(); ++n)
     if (r.keel[n - 1] > 0 && r.keel[n] <= 0) {
-      r.contact = r.t[n - 1] + (r.t[n] - r.t[n - 1]) * r.keel[n - 1] / (r.keel[n - 1] - r.keel[n]);
+      const double f = r.keel[n - 1] / (r.keel[n - 1] - r.keel[n]);
+      r.contact = r.t[n - 1] + (r.t[n] - r.t[n - 1]) * f;
+      r.v_contact = r.v[n - 1] + (r.v[n] - r.v[n - 1]) * f;
       break;
     }
   return r;
@@ -76,8 +79,9 @@ struct YettouErrors {
 // Every measured point up to t_max_ms, printed with the run's value.
 inline YettouErrors compare_yettou(const YettouRun& r, double t_max_ms, const std::string& label) {
   YettouErrors e;
-  std::printf("[ yettou ] %s: contact at %.3f ms, %ld steps, %.0f s wall, largest outer residual %.2f x tolerance\n",
-              label.c_str(), r.contact * 1e3, r.steps, r.wall_seconds, r.worst_outer);
+  std::printf("[ yettou ] %s: contact at %.3f ms at %.4f m/s, %ld steps, %.0f s wall, largest outer residual %.2f x "
+              "tolerance\n",
+              label.c_str(), r.contact * 1e3, r.v_contact, r.steps, r.wall_seconds, r.worst_outer);
   for (const YettouPoint& p : yettou_measurements()) {
     if (p.t_ms > t_max_ms) break;
     const double v = velocity_at(r, p.t_ms);
