@@ -1,6 +1,8 @@
 // toml++ -> TomlNode (solver/toml_tree.hpp). Host-only: includes no Kokkos header.
 #include "solver/toml_tree.hpp"
 
+#include "solver/printable.hpp"
+
 #include <cctype>
 #include <string>
 
@@ -62,12 +64,20 @@ const TomlNode* TomlNode::get(const std::string& key) const {
 }
 
 namespace {
-// toml++ recurses once per dotted key part and per nested array or inline table, so a deep
-// enough document overflows the stack (a table header of 40000 dotted parts, found by
-// fuzz/fuzz_case.cpp); so does convert() above. A case file needs a few levels: more than
-// max_depth is refused before parsing, naming the line.
+// What toml++ 3.3 cannot be trusted with is refused before it parses, naming the line:
+//  - depth: toml++ recurses once per dotted key part and per nested array or inline table, so a
+//    deep enough document overflows the stack (a table header of 40000 dotted parts, found by
+//    fuzz/fuzz_case.cpp); so does convert() above. A case file needs a few levels: more than
+//    max_depth is refused.
+//  - a non-ASCII character outside a string or a comment: toml++ asks whether it is Unicode
+//    whitespace, and its table for U+00A1 to U+0499 (and others) ends in __builtin_unreachable,
+//    undefined behaviour in its release build (fuzz/fuzz_case.cpp, session 10: "0.0" followed by
+//    U+03E4). TOML allows such characters only inside strings and comments anyway (keys, values
+//    and whitespace are ASCII), so nothing valid is refused.
+// Strings are followed as pairs of quotes (a triple-quote delimiter is three of them), which is
+// all these two checks need.
 constexpr int max_depth = 64;
-void check_depth(const std::string& text) {
+void check_before_parsing(const std::string& text) {
   int line = 1, depth = 0, dots = 0;
   char quote = 0;
   bool comment = false;
@@ -85,6 +95,12 @@ void check_depth(const std::string& text) {
       else if (c == quote) quote = 0;
       continue;
     }
+    const auto lead = static_cast<unsigned char>(c);
+    if (lead >= 0x80) {
+      const std::size_t bytes = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;  // UTF-8
+      throw TomlSyntaxError(line, "a non-ASCII character (" + printable(text.substr(i, bytes)) +
+                                      ") outside a string or a comment: TOML's keys, values and spaces are ASCII");
+    }
     if (c == '#') comment = true;
     else if (c == '"' || c == '\'') quote = c;
     else if (c == '[' || c == '{') ++depth;
@@ -98,7 +114,7 @@ void check_depth(const std::string& text) {
 }  // namespace
 
 TomlNode parse_toml(const std::string& text, const std::string& source_name) {
-  check_depth(text);
+  check_before_parsing(text);
   toml::table root;
   try {
     root = toml::parse(text, source_name);
