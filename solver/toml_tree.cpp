@@ -69,37 +69,48 @@ namespace {
 //    deep enough document overflows the stack (a table header of 40000 dotted parts, found by
 //    fuzz/fuzz_case.cpp); so does convert() above. A case file needs a few levels: more than
 //    max_depth is refused.
-//  - a non-ASCII character outside a string or a comment: toml++ asks whether it is Unicode
-//    whitespace, and its table for U+00A1 to U+0499 (and others) ends in __builtin_unreachable,
-//    undefined behaviour in its release build (fuzz/fuzz_case.cpp, session 10: "0.0" followed by
-//    U+03E4). TOML allows such characters only inside strings and comments anyway (keys, values
-//    and whitespace are ASCII), so nothing valid is refused.
+//  - non-ASCII text: toml++ asks whether a non-ASCII character is Unicode whitespace, and its
+//    table for U+00A1 to U+0499 (and others) ends in __builtin_unreachable, undefined behaviour in
+//    its release build too (fuzz/fuzz_case.cpp, session 10: "0.0" followed by U+03E4). Where it
+//    asks depends on its parser's state (after a value, after a malformed string or date, ...),
+//    which this scan cannot follow exactly. So non-ASCII text is allowed in comments only, and
+//    toml++ gets the text with those bytes blanked (one space per byte, so columns and line
+//    numbers stay): whatever toml++ makes of a line, it never sees a non-ASCII byte. Anywhere
+//    else, strings included, a non-ASCII byte is refused (TOML allows none outside strings and
+//    comments; a case needs none in its strings: names are ASCII).
 // Strings are followed as pairs of quotes (a triple-quote delimiter is three of them), which is
-// all these two checks need.
+// all these checks need: a quote mistaken for a string's end can only refuse a file or blank a
+// comment byte, never hand toml++ a non-ASCII byte.
 constexpr int max_depth = 64;
-void check_before_parsing(const std::string& text) {
+std::string check_before_parsing(const std::string& text) {
+  std::string out = text;
   int line = 1, depth = 0, dots = 0;
   char quote = 0;
-  bool comment = false;
+  bool comment = false, escaped = false;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') {
       ++line;
       dots = 0;
-      comment = false;
+      comment = escaped = false;
       continue;  // inside a multi-line string the quote stays open
     }
-    if (comment) continue;
-    if (quote) {
-      if (c == '\\' && quote == '"') ++i;
-      else if (c == quote) quote = 0;
+    if (comment) {
+      if (static_cast<unsigned char>(c) >= 0x80) out[i] = ' ';
       continue;
     }
     const auto lead = static_cast<unsigned char>(c);
     if (lead >= 0x80) {
       const std::size_t bytes = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;  // UTF-8
-      throw TomlSyntaxError(line, "a non-ASCII character (" + printable(text.substr(i, bytes)) +
-                                      ") outside a string or a comment: TOML's keys, values and spaces are ASCII");
+      throw TomlSyntaxError(line, "a non-ASCII character (" + printable(text.substr(i, bytes)) + ")" +
+                                      (quote ? " in a string" : " outside a comment") +
+                                      ": a case file may hold non-ASCII text in comments only");
+    }
+    if (quote) {
+      if (escaped) escaped = false;
+      else if (c == '\\' && quote == '"') escaped = true;
+      else if (c == quote) quote = 0;
+      continue;
     }
     if (c == '#') comment = true;
     else if (c == '"' || c == '\'') quote = c;
@@ -110,14 +121,15 @@ void check_before_parsing(const std::string& text) {
       throw TomlSyntaxError(line, "nested or dotted more than " + std::to_string(max_depth) +
                                       " levels deep (a case file needs a few)");
   }
+  return out;
 }
 }  // namespace
 
 TomlNode parse_toml(const std::string& text, const std::string& source_name) {
-  check_before_parsing(text);
+  const std::string checked = check_before_parsing(text);
   toml::table root;
   try {
-    root = toml::parse(text, source_name);
+    root = toml::parse(checked, source_name);
   } catch (const toml::parse_error& e) {
     throw TomlSyntaxError(static_cast<int>(e.source().begin.line), std::string(e.description()));
   }

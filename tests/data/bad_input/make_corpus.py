@@ -176,9 +176,11 @@ edit_at("unknown_key_in_output", "snapshot_interval = 0.0005", "snapshot_every =
 edit_at("syntax_error_double_equals", "cells = 40", "cells = = 40", "cells = =", "")
 # toml++ 3.3 reaches __builtin_unreachable on U+00A1..U+0499 outside a string (fuzz/README.md).
 edit_at("non_ascii_character_after_a_number", "end = 0.001", "end = 0.001\u03e4", "end =",
-        "a non-ASCII character (\\xCF\\xA4) outside a string or a comment")
+        "a non-ASCII character (\\xCF\\xA4) outside a comment")
 edit_at("non_ascii_letter_in_a_key", "cells = 40", "c\u00e9lls = 40", "c\u00e9lls",
-        "a non-ASCII character (\\xC3\\xA9) outside a string or a comment")
+        "a non-ASCII character (\\xC3\\xA9) outside a comment")
+edit_at("non_ascii_character_in_a_string", 'description = "one defect per file"', 'description = "20\u00b0 wedge"',
+        "description", "a non-ASCII character (\\xC2\\xB0) in a string: a case file may hold non-ASCII text in comments only")
 edit_at("syntax_error_unclosed_string", 'name = "bad_input_base"', 'name = "bad_input_base', "name =", "")
 edit("missing_grid_table", BASE[BASE.index("[grid.x]"):BASE.index("[fluids]")], "",
      "grid: is required (a table [grid] with [grid.x], [grid.y], [grid.z])")
