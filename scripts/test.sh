@@ -14,13 +14,14 @@ if [ "${1:-}" = --sanitize ]; then
   shift
   export PLUNGE_SANITIZE=1 PLUNGE_BUILD_DIR=${PLUNGE_BUILD_DIR:-$root/build-sanitize}
   bash "$root/scripts/build.sh"
+  jobs=$(nproc)  # before OMP_NUM_THREADS=1, which GNU nproc would answer
   export OMP_NUM_THREADS=1 OMP_PROC_BIND=false
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp}
   cd "$PLUNGE_BUILD_DIR"
   if [ $# -eq 0 ]; then set -- -LE long -E "^(WedgeEntry\\.|Restart\\.FreeFall)"; fi
-  exec ctest --output-on-failure -j"$(nproc)" "$@"
+  exec ctest --output-on-failure -j"$jobs" "$@"
 fi
 bash "$root/scripts/build.sh"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2} OMP_PROC_BIND=${OMP_PROC_BIND:-false}
