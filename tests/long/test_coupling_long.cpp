@@ -1,11 +1,13 @@
 // Coupling validations too long for CI (label `long`; docs/bodies.md, section 5):
 //  - the Yettou drop on 4 mm cells to 20 ms (tests/unit/yettou_cases.hpp), the CI size,
-//    which took 55 minutes on a shared machine (session 8: 3285 s, 675 steps): its step follows
-//    the air squeezed out from under the wedge (39 m/s at Courant 0.29 before contact). A heavy-to-light transition nobody tuned
+//    158 s on two quiet cores (session 10, 676 steps; 55 minutes on a machine shared with other
+//    two-thread runs in session 8): its step follows the air squeezed out from under the wedge
+//    (39 m/s at Courant 0.29 before contact). A heavy-to-light transition nobody tuned
 //    (the added mass passes the body's at 16 ms), with no coupling key. Over the measured points
 //    to 8.59 ms the rms difference must be at most 0.10 m/s (the bound), the run must not
 //    be stopped by the guard, and the last outer residual must stay below 10 x outer_tolerance;
-//  - the same drop on 2 mm cells to 40 ms after contact, every measured point (about 2 h);
+//  - the same drop on 2 mm cells to 40 ms after contact, every measured point (its CLI run's
+//    first ETA: 57 minutes on two quiet cores);
 //  - the asymmetric wedge light in pitch against a strongly coupled run (two runs, 71 s);
 //  - the light wedge: the 20-degree free fall at a tenth of its mass on 0.158 mm cells, against
 //    momentum theory until the added mass is 5 times the body's.
