@@ -104,7 +104,8 @@ std::string check_before_parsing(const std::string& text) {
       const std::size_t bytes = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;  // UTF-8
       throw TomlSyntaxError(line, "a non-ASCII character (" + printable(text.substr(i, bytes)) + ")" +
                                       (quote ? " in a string" : " outside a comment") +
-                                      ": a case file may hold non-ASCII text in comments only");
+                                      ": a case file may hold non-ASCII text in comments only" +
+                                      (quote ? " (in a string, write it as a \\uXXXX escape)" : ""));
     }
     if (quote) {
       if (escaped) escaped = false;
