@@ -17,13 +17,9 @@ option(PLUNGE_WERROR "Compiler warnings are errors (CI's sanitized build sets it
 
 # OpenMP threads per test (ctest's ENVIRONMENT): two, one test at a time, on CI's two cores; the
 # sanitized suite runs one test per core with one thread each (scripts/test.sh --sanitize).
+set(PLUNGE_TEST_ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
 if(PLUNGE_SANITIZE)
   set(PLUNGE_TEST_ENVIRONMENT "OMP_NUM_THREADS=1;OMP_PROC_BIND=false")
-else()
-  set(PLUNGE_TEST_ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
-endif()
-
-if(PLUNGE_SANITIZE)
   # Everything this project compiles; the prebuilt Kokkos stays uninstrumented (ASan allows that).
   # Any UB report stops the program, so a test fails on it (scripts/test.sh --sanitize).
   # -O2 and line tables only (-g1): about half the compile time of -O3 -g (37.6 s against 21.4 s

@@ -6,8 +6,8 @@
 # in build-sanitize/ (CMake option PLUNGE_SANITIZE) and warnings as errors, one OpenMP thread per
 # test and one test per core, leaks checked; any report fails its test. Without CTEST ARGS, the
 # subset CI runs: the default suite without its two wedge validations and the free-fall restart
-# (the three longest tests, 4-7 minutes each under the sanitizers: the same code paths as the
-# shorter runs kept).
+# (the three longest tests, 77-201 s each without the sanitizers; the shorter runs kept take the
+# same code paths). Session 10: 151 tests in 307 s on 2 cores.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 if [ "${1:-}" = --sanitize ]; then
