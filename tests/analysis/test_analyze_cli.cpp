@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "analysis/history.hpp"
+#include "analysis/logvinovich.hpp"
 #include "analysis/report.hpp"
 #include "analysis/theory.hpp"
 #include "synthetic_history.hpp"
@@ -303,6 +305,32 @@ TEST(AnalyzeCli, TheoryCommandPrintsBothForms) {
   EXPECT_EQ(wide.out.find("a_zmax"), std::string::npos) << wide.out;
   const auto given = run_plunge("theory --deadrise 55 --mass 4.6842 --v0 5.5 --pile-up 1.2", dir);
   EXPECT_EQ(given.status, 0) << given.err;
+#endif
+}
+
+TEST(AnalyzeCli, TheoryCommandIntegratesTheModifiedLogvinovichModel) {
+#ifndef PLUNGE_EXECUTABLE
+  GTEST_SKIP() << "PLUNGE_EXECUTABLE is not defined in this build";
+#else
+  // The command prints the library's peak (analysis/logvinovich.hpp) to 6 digits.
+  ScratchDir dir("cli_theory_mlm");
+  const auto r = run_plunge("theory --deadrise 20 --mass 4.6842 --v0 5.5 --model logvinovich", dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+  const LogvinovichPeak p = logvinovich_peak(deg_to_rad(20), 4.6842, 5.5, default_water_density);
+  char line[64];
+  std::snprintf(line, sizeof line, "a_zmax = %.6g m/s^2\n", p.a_zmax);
+  EXPECT_NE(r.out.find("model = logvinovich\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(line), std::string::npos) << line << " in\n" << r.out;
+  // No pile-up coefficient (the model wets Wagner's width), no asymmetric wedge, no unknown model.
+  for (const char* bad : {"theory --deadrise 20 --mass 4.6842 --v0 5.5 --model logvinovich --pile-up 1.2",
+                          "theory --deadrise-left 20 --deadrise-right 40 --mass 4.6842 --v0 5.5 --model logvinovich",
+                          "theory --deadrise 20 --mass 4.6842 --v0 5.5 --model wagner",
+                          "theory --deadrise 20 --mass -1 --v0 5.5 --model logvinovich"}) {
+    const auto e = run_plunge(bad, dir);
+    EXPECT_NE(e.status, 0) << bad;
+    EXPECT_EQ(e.out.find("a_zmax"), std::string::npos) << bad << "\n" << e.out;
+    EXPECT_FALSE(e.err.empty()) << bad;
+  }
 #endif
 }
 

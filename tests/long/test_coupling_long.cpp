@@ -11,6 +11,7 @@
 //  - the asymmetric wedge light in pitch against a strongly coupled run (two runs, 71 s);
 //  - the light wedge: the 20-degree free fall at a tenth of its mass on 0.158 mm cells, against
 //    momentum theory until the added mass is 5 times the body's.
+#include "analysis/logvinovich.hpp"
 #include "bodies/rigid_body.hpp"
 #include "solver/case.hpp"
 #include "solver/simulation.hpp"
@@ -154,6 +155,10 @@ TEST(CouplingLong, LightWedgeFollowsMomentumTheoryPastFiveTimesItsMass) {
   // (eq 1a), v(z) = v0 M / (M + rho pi gamma^2 z^2 / (2 tan^2 beta)), gamma = 1.266, v0 the run's
   // velocity when the keel reaches the undisturbed level (the air cushion before it is outside
   // the theory). The issue's bound: within 3% over the whole impact, to z5; no coupling key.
+  // That bound is not physics past m_a/M of about 1 (issue 15 blocked on it in session 11):
+  // momentum theory's one added mass, with gamma fitted to the slamming peak, under-states the
+  // water's inertia, which rules once the added mass exceeds the body's. The run fails it (+16%
+  // at the end on these cells) and is printed against the modified Logvinovich model as well.
   solver::Case c = solver::load_case(std::string(PLUNGE_SOURCE_DIR) + "/cases/wedge_drop_half.toml");
   const double h = 0.0005 / std::sqrt(10.0);
   c.axis[0].zones.at(0).spacing = h;
@@ -170,6 +175,10 @@ TEST(CouplingLong, LightWedgeFollowsMomentumTheoryPastFiveTimesItsMass) {
   const double mass = 2 * c.body.mass, rho = c.fluids.water_density;
   const auto added_mass = [&](double z) { return rho * pi * gamma * gamma * z * z / (2 * std::tan(beta) * std::tan(beta)); };
   double v0 = 0, worst = 0, worst_z = 0, last_z = 0, last_v = 0;
+  struct Reported {
+    double ratio, z, t, v, theory, error;
+  };
+  std::vector<Reported> reported;
   double reported_ratio = 0.5;
   solver::Simulation sim(c);
   std::ostringstream log;
@@ -183,17 +192,30 @@ TEST(CouplingLong, LightWedgeFollowsMomentumTheoryPastFiveTimesItsMass) {
     const double error = (v - theory) / theory;
     if (std::abs(error) > std::abs(worst)) { worst = error; worst_z = z; }
     if (added_mass(z) / mass >= reported_ratio) {
-      std::printf("[ light wedge ] m_a/M %.2f at z = %.2f mm, t = %.3f ms after contact: v %.4f m/s, theory %.4f, %+.2f%%\n",
-                  added_mass(z) / mass, 1e3 * z, 1e3 * (s.time() - s.contact_time()), v, theory, 100 * error);
+      reported.push_back({added_mass(z) / mass, z, s.time() - s.contact_time(), v, theory, error});
       reported_ratio *= 2;
     }
     last_z = z;
     last_v = v;
   });
-  std::printf("[ light wedge ] %d x %d cells, %ld steps; v0 %.4f m/s; at the end z = %.2f mm (m_a/M = %.2f), v = %.4f m/s; "
-              "largest difference from theory %+.2f%% at z = %.2f mm\n",
+  // The second reference, printed beside the first: the modified Logvinovich model's free fall
+  // from the same v0 (analysis/logvinovich.hpp), which keeps the water's inertia (the wetted
+  // wedge's added mass) apart from the slamming force that gamma was fitted to. Session 11: it
+  // lies 15.4% above momentum theory at m_a/M = 5, and this run within 3.5% of it throughout
+  // (docs/validation.md, "Not yet validated").
+  const std::vector<analysis::LogvinovichSample> mlm =
+      analysis::logvinovich_free_fall(beta, mass, v0, rho, 1.05 * last_z, 40000);
+  for (const Reported& r : reported) {
+    const double v_mlm = analysis::velocity_at_depth(mlm, r.z);
+    std::printf("[ light wedge ] m_a/M %.2f at z = %.2f mm, t = %.3f ms after contact: v %.4f m/s, momentum theory %.4f "
+                "(%+.2f%%), modified Logvinovich %.4f (%+.2f%%)\n",
+                r.ratio, 1e3 * r.z, 1e3 * r.t, r.v, r.theory, 100 * r.error, v_mlm, 100 * (r.v - v_mlm) / v_mlm);
+  }
+  const double v_mlm_end = analysis::velocity_at_depth(mlm, last_z);
+  std::printf("[ light wedge ] %d x %d cells, %ld steps; v0 %.4f m/s; at the end z = %.2f mm (m_a/M = %.2f), v = %.4f m/s "
+              "(modified Logvinovich %.4f, %+.2f%%); largest difference from momentum theory %+.2f%% at z = %.2f mm\n",
               sim.grid().cells(0), sim.grid().cells(2), sim.step(), v0, 1e3 * last_z, added_mass(last_z) / mass, last_v,
-              100 * worst, 1e3 * worst_z);
+              v_mlm_end, 100 * (last_v - v_mlm_end) / v_mlm_end, 100 * worst, 1e3 * worst_z);
   EXPECT_NEAR(v0, 5.5, 0.02);
   EXPECT_GE(added_mass(last_z) / mass, 5.0);
   EXPECT_LT(std::abs(worst), 0.03);
