@@ -684,6 +684,8 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     sc.pressure_tolerance = t.number("pressure_tolerance", sc.pressure_tolerance, 0, 1, true);
     sc.pressure_max_iterations = static_cast<int>(t.integer("pressure_max_iterations", sc.pressure_max_iterations, 1, 1000000));
     sc.max_courant_abort = t.number("max_courant_abort", sc.max_courant_abort, 0, 1000, true);
+    sc.max_air_speed = t.number("max_air_speed", sc.max_air_speed, 0, huge);
+    sc.max_water_speed = t.number("max_water_speed", sc.max_water_speed, 0, huge);
     t.finish();
   }
   {

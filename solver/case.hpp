@@ -140,6 +140,11 @@ struct SolverControl {
   double pressure_tolerance = 1e-8;  // ||r|| / ||b||
   int pressure_max_iterations = 5000;
   double max_courant_abort = 5.0;  // a flow Courant number above this stops the run (diverged)
+  // Speeds above Mach 0.3 (with 343 and 1481 m/s for the speed of sound at 20 C) stop the run:
+  // an incompressible model does not hold there, and in these flows such a speed has been a
+  // numerical runaway (docs/bodies.md, section 5). 0: not watched.
+  double max_air_speed = 103.0;    // m/s
+  double max_water_speed = 444.0;  // m/s
 };
 
 struct Output {

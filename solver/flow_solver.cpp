@@ -6,6 +6,7 @@
 #include "kernels/projection.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace plunge::solver {
 
@@ -165,6 +166,38 @@ double FlowSolver::max_courant(double dt, bool water_only) const {
   const Frame frame = coupling_ ? coupling_->frame(false) : Frame();
   return kernels::max_courant(grid_.metric(), grid_.range(Range::interior), f_.velocity, dt, frame,
                               water_only ? f_.alpha : CellField(), 0.5);
+}
+
+FlowSolver::SpeedCheck FlowSolver::check_speed(double air_limit, double water_limit) const {
+  SpeedCheck sc;
+  const IndexBox cells = grid_.range(Range::interior);
+  sc.ratio = kernels::max_speed_ratio(cells, f_.velocity, f_.alpha, air_limit, water_limit, grid_.is_2d() ? 1 : 0);
+  if (sc.ratio <= 1) return sc;
+  // Passed: find the cell on the host (once, at the end of a run).
+  const auto ux = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_.velocity.x);
+  const auto uy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_.velocity.y);
+  const auto uz = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_.velocity.z);
+  const auto alpha = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_.alpha);
+  const int g = Grid::ghosts;
+  double best = -1;
+  for (int k = cells.begin[2]; k < cells.end[2]; ++k)
+    for (int j = cells.begin[1]; j < cells.end[1]; ++j)
+      for (int i = cells.begin[0]; i < cells.end[0]; ++i) {
+        const double vx = std::max(std::abs(ux(i, j, k)), std::abs(ux(i + 1, j, k)));
+        const double vy = grid_.is_2d() ? 0.0 : std::max(std::abs(uy(i, j, k)), std::abs(uy(i, j + 1, k)));
+        const double vz = std::max(std::abs(uz(i, j, k)), std::abs(uz(i, j, k + 1)));
+        const double speed = std::sqrt(vx * vx + vy * vy + vz * vz);
+        const bool air = alpha(i, j, k) < 0.5;
+        const double limit = air ? air_limit : water_limit;
+        if (limit <= 0 || speed / limit <= best) continue;
+        best = speed / limit;
+        sc.speed = speed;
+        sc.limit = limit;
+        sc.air = air;
+        const int idx[3] = {i - g, j - g, k - g};
+        for (int d = 0; d < 3; ++d) sc.position[d] = 0.5 * (grid_.nodes(d)[idx[d]] + grid_.nodes(d)[idx[d] + 1]);
+      }
+  return sc;
 }
 
 StepStats FlowSolver::step(double dt, double dt_previous, bool first) {

@@ -94,6 +94,21 @@ GuardLimits Simulation::guard_limits() const {
   return g;
 }
 
+std::string Simulation::speed_cause() const {
+  const SolverControl& sc = case_.solver;
+  if (sc.max_air_speed <= 0 && sc.max_water_speed <= 0) return "";
+  const FlowSolver::SpeedCheck c = flow_->check_speed(sc.max_air_speed, sc.max_water_speed);
+  if (c.ratio <= 1 || !std::isfinite(c.speed)) return "";  // a non-finite field is reported as such
+  std::ostringstream why;
+  why << "Mach number: the " << (c.air ? "air" : "water") << " moves at " << c.speed << " m/s in the cell at ("
+      << c.position[0] << ", " << c.position[1] << ", " << c.position[2] << ") m of the grid, above [solver] "
+      << (c.air ? "max_air_speed" : "max_water_speed") << " = " << c.limit
+      << " m/s (Mach 0.3, past which an incompressible model does not hold): a numerical runaway, most often in cut "
+         "cells a small fraction of a cell thick or in cells stretched far from square there; refine or even out the "
+         "cells around that point, or raise the limit if the speed is real";
+  return why.str();
+}
+
 GuardSample Simulation::guard_sample(const StepStats& st, double dt, double t_new) const {
   GuardSample g;
   g.step = step_ + 1;
@@ -433,6 +448,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
     // symptom's streak is kept, written, and then stops the run.
     std::string cause = guard.check(guard_sample(st, dt, t_new));
     loop_.guard = guard.state();
+    if (cause.empty()) cause = speed_cause();
     const std::string bad = non_finite_field(grid_, fields_);
     std::ostringstream state;
     if (!bad.empty())

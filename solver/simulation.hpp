@@ -79,6 +79,8 @@ class Simulation {
   double next_dt(double dt) const;
   GuardLimits guard_limits() const;
   // The guard's view of the step just computed (step_ + 1, ending at t_new).
+  // The Mach-number guard's cause, or an empty string (docs/bodies.md, section 5).
+  std::string speed_cause() const;
   GuardSample guard_sample(const StepStats& st, double dt, double t_new) const;
   // One row of the time history (all its columns: name, unit, value), after step_ at time_.
   HistoryRow history_row(const StepStats& st, double dt, double volume) const;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -133,5 +134,69 @@ TEST(DivergenceGuard, LightBodyWithAWrongAddedMassStopsAtItsFirstStep) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/history.h5"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/fields/snap_000000.h5"));
   EXPECT_FALSE(std::filesystem::exists(dir + "/fields/snap_000001.h5"));
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+// A water column of 0.1 m collapsing in a closed 0.4 x 0.2 m box, 32 x 16 cells, with the speed
+// limits of the Mach-number guard lowered so that the first tenths of a second pass them.
+Case collapsing_column(double max_air_speed, double max_water_speed) {
+  std::ostringstream t;
+  t << "[case]\nname = \"collapsing_column\"\n"
+    << "[grid.x]\nlo = 0.0\nhi = 0.4\ncells = 32\n[grid.y]\nlo = 0.0\nhi = 0.0125\ncells = 1\n"
+    << "[grid.z]\nlo = 0.0\nhi = 0.2\ncells = 16\n"
+    << "[[water.boxes]]\nx = [0.0, 0.1]\nz = [0.0, 0.1]\n"
+    << "[time]\nend = 0.3\ndt = 0.002\n"
+    << "[solver]\nmax_air_speed = " << max_air_speed << "\nmax_water_speed = " << max_water_speed << "\n";
+  return parse_case(t.str(), "collapsing_column");
+}
+
+// The run's stop message, or an empty string when it went through.
+std::string stop_message(const Case& c, const std::string& dir, long* steps) {
+  std::filesystem::remove_all(dir);
+  Simulation sim(c);
+  std::ostringstream log;
+  std::string why;
+  try {
+    sim.run(dir, log);
+  } catch (const DivergenceError& e) {
+    why = e.what();
+  }
+  *steps = sim.step();
+  return why;
+}
+
+}  // namespace
+
+TEST(DivergenceGuard, SpeedAboveTheFluidsLimitStopsTheRunWhereItHappens) {
+  // The front of a collapsing column reaches about sqrt(2 g h) = 1.4 m/s: with max_water_speed
+  // = 0.5 m/s the run stops once the water passes it, names the fluid and the limit, and keeps
+  // the fields of that (finite) step. The air it pushes aside is watched by its own limit.
+  const std::string dir = (std::filesystem::temp_directory_path() / "plunge_speed_guard").string();
+  long steps = 0;
+  std::string why = stop_message(collapsing_column(0, 0.5), dir, &steps);
+  std::printf("[ guard ] %s\n", why.c_str());
+  EXPECT_TRUE(contains(why, "run stopped at step " + std::to_string(steps) + ",")) << why;
+  EXPECT_TRUE(contains(why, "Mach number: the water moves at ")) << why;
+  EXPECT_TRUE(contains(why, "max_water_speed = 0.5 m/s")) << why;
+  EXPECT_GT(steps, 3);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/history.h5"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/checkpoint.h5"));
+  char snap[32];
+  std::snprintf(snap, sizeof snap, "/fields/snap_%06ld.h5", steps);
+  EXPECT_TRUE(std::filesystem::exists(dir + snap)) << snap;
+
+  why = stop_message(collapsing_column(0.05, 0), dir, &steps);
+  std::printf("[ guard ] %s\n", why.c_str());
+  EXPECT_TRUE(contains(why, "Mach number: the air moves at ")) << why;
+  EXPECT_TRUE(contains(why, "max_air_speed = 0.05 m/s")) << why;
+
+  // Both limits off (0): the run goes to its end.
+  Case c = collapsing_column(0, 0);
+  c.time.end = 0.02;
+  why = stop_message(c, dir, &steps);
+  EXPECT_TRUE(why.empty()) << why;
+  EXPECT_EQ(steps, 10);
   std::filesystem::remove_all(dir);
 }
