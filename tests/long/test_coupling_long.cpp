@@ -201,7 +201,7 @@ TEST(CouplingLong, LightWedgeFollowsMomentumTheoryPastFiveTimesItsMass) {
   // The second reference, printed beside the first: the modified Logvinovich model's free fall
   // from the same v0 (analysis/logvinovich.hpp), which keeps the water's inertia (the wetted
   // wedge's added mass) apart from the slamming force that gamma was fitted to. Session 11: it
-  // lies 15.4% above momentum theory at m_a/M = 5, and this run within 3.5% of it throughout
+  // lies 15.4% above momentum theory at m_a/M = 5, and this run within 3.5% of it at every ratio it printed
   // (docs/validation.md, "Not yet validated").
   const std::vector<analysis::LogvinovichSample> mlm =
       analysis::logvinovich_free_fall(beta, mass, v0, rho, 1.05 * last_z, 40000);
