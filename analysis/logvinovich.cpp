@@ -116,16 +116,17 @@ std::vector<LogvinovichSample> logvinovich_free_fall(double beta, double mass, d
   std::vector<LogvinovichSample> out;
   double t = 0, h = 0, v = v0;
   const auto rate = [&](double hh, double vv) { return deceleration_rate(beta, mass, hh, vv, rho); };
-  out.push_back({t, h, v, -rate(h, v)});
+  double a1 = rate(h, v);  // hdd at the sample just taken, the next step's first stage
+  out.push_back({t, h, v, -a1});
   while (h < h_end) {
-    const double a1 = rate(h, v);
     const double a2 = rate(h + 0.5 * dt * v, v + 0.5 * dt * a1);
     const double a3 = rate(h + 0.5 * dt * (v + 0.5 * dt * a1), v + 0.5 * dt * a2);
     const double a4 = rate(h + dt * (v + 0.5 * dt * a2), v + dt * a3);
     h += dt * (v + dt * (a1 + a2 + a3) / 6);
     v += dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6;
     t += dt;
-    out.push_back({t, h, v, -rate(h, v)});
+    a1 = rate(h, v);
+    out.push_back({t, h, v, -a1});
     if (out.size() > static_cast<size_t>(10 * steps)) break;  // v -> 0 before h_end
   }
   return out;

@@ -152,21 +152,24 @@ double time_at_peak_asymmetric(double beta_bar, double gamma_bar, double mass, d
   return time_at_peak(beta_bar, gamma_bar, mass, v0, rho);  // eq (17d)
 }
 
-TheoryResult evaluate_theory(const TheoryInput& in) {
-  TheoryResult r;
-  r.input = in;
-  double beta_bar = 0.0;
+void require_wedge_input(const TheoryInput& in) {
   if (in.asymmetric) {
     require_deadrise(in.deadrise_left_deg, "--deadrise-left");
     require_deadrise(in.deadrise_right_deg, "--deadrise-right");
-    beta_bar = average_deadrise(deg_to_rad(in.deadrise_left_deg), deg_to_rad(in.deadrise_right_deg));
   } else {
     require_deadrise(in.deadrise_deg, "--deadrise");
-    beta_bar = deg_to_rad(in.deadrise_deg);
   }
   require_positive(in.mass, "--mass", "kg/m");
   require_positive(in.v0, "--v0", "m/s");
   require_positive(in.rho, "--rho", "kg/m^3");
+}
+
+TheoryResult evaluate_theory(const TheoryInput& in) {
+  TheoryResult r;
+  r.input = in;
+  require_wedge_input(in);
+  const double beta_bar = in.asymmetric ? average_deadrise(deg_to_rad(in.deadrise_left_deg), deg_to_rad(in.deadrise_right_deg))
+                                        : deg_to_rad(in.deadrise_deg);
   if (in.has_pile_up) {
     require_positive(in.pile_up, "--pile-up", "");
     r.gamma = in.pile_up;

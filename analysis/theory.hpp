@@ -136,6 +136,9 @@ struct TheoryResult {
   double t_star = 0.0;
 };
 
+// Throws std::runtime_error naming the bad value: a deadrise outside (0, 90) deg, or a mass, v0
+// or rho that is not a positive number (the checks every wedge theory shares).
+void require_wedge_input(const TheoryInput& input);
 // Validates the input (throws std::runtime_error naming the bad value: a deadrise outside
 // (0, 90) deg, or outside the pile-up fit's [10, 30] deg without a given pile-up coefficient)
 // and evaluates eq (1) or eq (17).

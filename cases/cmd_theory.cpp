@@ -7,7 +7,6 @@
 #include <iostream>
 #include <memory>
 #include <stdexcept>
-#include <string>
 
 #include "analysis/logvinovich.hpp"
 #include "analysis/theory.hpp"
@@ -22,10 +21,7 @@ void print_logvinovich(const analysis::TheoryInput& in, bool has_pile_up, bool j
     throw std::runtime_error("theory: --model logvinovich is for a symmetric wedge: give --deadrise DEG");
   if (has_pile_up)
     throw std::runtime_error("theory: --model logvinovich takes no --pile-up: the model wets Wagner's width");
-  if (!(in.deadrise_deg > 0 && in.deadrise_deg < 90))
-    throw std::runtime_error("theory: --deadrise = " + std::to_string(in.deadrise_deg) + " deg is outside (0, 90)");
-  if (!(in.mass > 0) || !(in.v0 > 0) || !(in.rho > 0))
-    throw std::runtime_error("theory: --mass, --v0 and --rho must be positive numbers");
+  analysis::require_wedge_input(in);
   const analysis::LogvinovichPeak p =
       analysis::logvinovich_peak(analysis::deg_to_rad(in.deadrise_deg), in.mass, in.v0, in.rho);
   const struct {

@@ -140,23 +140,39 @@ inline Real max_courant(const GridMetric& metric, const IndexBox& cells, const F
 // Largest cell speed as a fraction of the speed limit of the cell's fluid: air_limit where
 // alpha < 0.5, water_limit elsewhere (a limit of 0: that fluid is not watched). The speed is
 // |u| with each component the larger of the cell's two faces, in the inertial frame (the stored
-// face velocities are absolute): the Mach-number guard of docs/bodies.md, section 5 ("The divergence guard").
-inline Real max_speed_ratio(const IndexBox& cells, const FaceField& u, const CellField& alpha, Real air_limit,
-                            Real water_limit, int is_2d) {
+// face velocities are absolute): the Mach-number guard of docs/bodies.md, section 5 ("The
+// divergence guard"). Also where: the cell's indices (with ghosts).
+struct SpeedRatio {
+  Real ratio = 0;
+  int cell[3] = {0, 0, 0};
+};
+inline SpeedRatio max_speed_ratio(const IndexBox& cells, const FaceField& u, const CellField& alpha, Real air_limit,
+                                  Real water_limit, int is_2d) {
   const View3 ux = u.x, uy = u.y, uz = u.z;
   const Real inv_air = air_limit > 0 ? 1 / air_limit : Real(0), inv_water = water_limit > 0 ? 1 / water_limit : Real(0);
-  Real ratio = 0;
+  const long n1 = alpha.extent(1), n2 = alpha.extent(2);
+  using Reducer = Kokkos::MaxLoc<Real, long>;
+  Reducer::value_type best;
   Kokkos::parallel_reduce(
       "diagnostics::speed_ratio", policy(cells),
-      KOKKOS_LAMBDA(int i, int j, int k, Real& acc) {
+      KOKKOS_LAMBDA(int i, int j, int k, Reducer::value_type& acc) {
         const Real vx = kmath::fmax(kmath::abs(ux(i, j, k)), kmath::abs(ux(i + 1, j, k)));
         const Real vy = is_2d ? Real(0) : kmath::fmax(kmath::abs(uy(i, j, k)), kmath::abs(uy(i, j + 1, k)));
         const Real vz = kmath::fmax(kmath::abs(uz(i, j, k)), kmath::abs(uz(i, j, k + 1)));
         const Real v = kmath::sqrt(vx * vx + vy * vy + vz * vz) * (alpha(i, j, k) < 0.5 ? inv_air : inv_water);
-        acc = v > acc ? v : acc;
+        if (v > acc.val) {
+          acc.val = v;
+          acc.loc = (i * n1 + j) * n2 + k;
+        }
       },
-      Kokkos::Max<Real>(ratio));
-  return ratio;
+      Reducer(best));
+  SpeedRatio r;
+  if (!(best.val > 0)) return r;
+  r.ratio = best.val;
+  r.cell[0] = static_cast<int>(best.loc / (n1 * n2));
+  r.cell[1] = static_cast<int>(best.loc / n2 % n1);
+  r.cell[2] = static_cast<int>(best.loc % n2);
+  return r;
 }
 
 // Faces closed by a body (aperture 0) move with it: u = u_grid there.

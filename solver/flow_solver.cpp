@@ -170,33 +170,20 @@ double FlowSolver::max_courant(double dt, bool water_only) const {
 
 FlowSolver::SpeedCheck FlowSolver::check_speed(double air_limit, double water_limit) const {
   SpeedCheck sc;
-  const IndexBox cells = grid_.range(Range::interior);
-  sc.ratio = kernels::max_speed_ratio(cells, f_.velocity, f_.alpha, air_limit, water_limit, grid_.is_2d() ? 1 : 0);
+  const kernels::SpeedRatio r = kernels::max_speed_ratio(grid_.range(Range::interior), f_.velocity, f_.alpha, air_limit,
+                                                         water_limit, grid_.is_2d() ? 1 : 0);
+  sc.ratio = r.ratio;
   if (sc.ratio <= 1) return sc;
-  // Passed: find the cell on the host (once, at the end of a run).
-  const auto ux = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_.velocity.x);
-  const auto uy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_.velocity.y);
-  const auto uz = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_.velocity.z);
-  const auto alpha = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), f_.alpha);
-  const int g = Grid::ghosts;
-  double best = -1;
-  for (int k = cells.begin[2]; k < cells.end[2]; ++k)
-    for (int j = cells.begin[1]; j < cells.end[1]; ++j)
-      for (int i = cells.begin[0]; i < cells.end[0]; ++i) {
-        const double vx = std::max(std::abs(ux(i, j, k)), std::abs(ux(i + 1, j, k)));
-        const double vy = grid_.is_2d() ? 0.0 : std::max(std::abs(uy(i, j, k)), std::abs(uy(i, j + 1, k)));
-        const double vz = std::max(std::abs(uz(i, j, k)), std::abs(uz(i, j, k + 1)));
-        const double speed = std::sqrt(vx * vx + vy * vy + vz * vz);
-        const bool air = alpha(i, j, k) < 0.5;
-        const double limit = air ? air_limit : water_limit;
-        if (limit <= 0 || speed / limit <= best) continue;
-        best = speed / limit;
-        sc.speed = speed;
-        sc.limit = limit;
-        sc.air = air;
-        const int idx[3] = {i - g, j - g, k - g};
-        for (int d = 0; d < 3; ++d) sc.position[d] = 0.5 * (grid_.nodes(d)[idx[d]] + grid_.nodes(d)[idx[d] + 1]);
-      }
+  // Passed (once, at the end of a run): that cell's fluid and centre.
+  const auto alpha = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(),
+                                                         Kokkos::subview(f_.alpha, r.cell[0], r.cell[1], r.cell[2]));
+  sc.air = alpha() < 0.5;
+  sc.limit = sc.air ? air_limit : water_limit;
+  sc.speed = sc.ratio * sc.limit;
+  for (int d = 0; d < 3; ++d) {
+    const int n = r.cell[d] - Grid::ghosts;
+    sc.position[d] = 0.5 * (grid_.nodes(d)[n] + grid_.nodes(d)[n + 1]);
+  }
   return sc;
 }
 
