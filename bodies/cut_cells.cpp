@@ -56,9 +56,9 @@ void check_arguments(const GridMetric& g, const CellField& fluid_fraction, const
         throw std::invalid_argument(std::string("compute_cut_cells: aperture.") + axis_name[d] + " has extents " +
                                     extents(aperture[d]) + ", expected a padded face field (one longer along " +
                                     axis_name[d] + ")");
-  if (opt.subdivisions < 1 || opt.subdivisions > 16)
+  if (opt.subdivisions < 1 || opt.subdivisions > kMaxSubdivisions)
     throw std::invalid_argument("compute_cut_cells: subdivisions = " + std::to_string(opt.subdivisions) +
-                                " is outside [1, 16]");
+                                " is outside [1, " + std::to_string(kMaxSubdivisions) + "]");
   if (!(opt.small_cell_threshold >= 0 && opt.small_cell_threshold < 1))
     throw std::invalid_argument("compute_cut_cells: small_cell_threshold = " +
                                 std::to_string(opt.small_cell_threshold) + " is outside [0, 1)");
@@ -127,6 +127,94 @@ void fill_fractions(const Sampler& sampler, const GridMetric& metric, const View
       });
 }
 
+// The number of fluid parts of every padded cell (0 solid, 1 whole, > 1 divided: cut_cells.hpp).
+// Returns how many cells are divided, ghosts included.
+template <class Sampler>
+long count_fluid_parts(const Sampler& sampler, const GridMetric& metric, const View3& node_phi, const IntView3& parts) {
+  const Sampler f = sampler;
+  const GridMetric g = metric;
+  long divided = 0;
+  Kokkos::parallel_reduce(
+      "bodies::fluid_parts", policy(cells_with_ghosts(metric)),
+      KOKKOS_LAMBDA(int i, int j, int k, long& acc) {
+        Real corners[8];
+        for (int c = 0; c < 8; ++c) corners[c] = node_phi(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2));
+        const Real w0 = g.width[0](i), w1 = g.width[1](j), w2 = g.width[2](k);
+        bool fluid_side = false;
+        if (cut::uniform(corners, 8, kmath::sqrt(w0 * w0 + w1 * w1 + w2 * w2), fluid_side)) {
+          parts(i, j, k) = fluid_side ? 1 : 0;
+          return;
+        }
+        FluidParts p;
+        label_fluid_parts(f, i, j, k, p);
+        parts(i, j, k) = p.parts;
+        acc += p.parts > 1 ? 1 : 0;
+      },
+      divided);
+  return divided;
+}
+
+// The faces next to divided cells keep only the openings both sides keep.
+template <class Sampler>
+void keep_parts_apertures(const Sampler& sampler, const GridMetric& metric, const IntView3& parts,
+                          const FaceField& aperture) {
+  for (int d = 0; d < 3; ++d) {
+    const Sampler f = sampler;
+    const View3 a = aperture[d];
+    const int axis = d;
+    const int np = metric.n[d] + 2 * metric.ng;
+    Kokkos::parallel_for(
+        "bodies::kept_apertures", policy(faces_with_ghosts(metric, d)), KOKKOS_LAMBDA(int i, int j, int k) {
+          const int idx[3] = {i, j, k};
+          const bool lo_divided = idx[axis] > 0 && parts(i - (axis == 0), j - (axis == 1), k - (axis == 2)) > 1;
+          const bool hi_divided = idx[axis] < np && parts(i, j, k) > 1;
+          if (!lo_divided && !hi_divided) return;
+          FluidParts lo, hi;
+          if (lo_divided) label_fluid_parts(f, i - (axis == 0), j - (axis == 1), k - (axis == 2), lo);
+          if (hi_divided) label_fluid_parts(f, i, j, k, hi);
+          a(i, j, k) = kept_face_aperture(f, axis, i, j, k, lo_divided ? &lo : nullptr, hi_divided ? &hi : nullptr);
+        });
+  }
+}
+
+// A divided cell's fraction is its kept part's; it and its neighbours hold a surface where their
+// kept parts meet the body or a closed opening. Then the rule of fill_fractions for pockets.
+// Returns the fluid volume that the interior divided cells gave up [m^3].
+template <class Sampler>
+double keep_parts_fractions(const Sampler& sampler, const GridMetric& metric, const IntView3& parts,
+                            const CellField& fluid_fraction, const FaceField& aperture, const IntView3& has_surface) {
+  const Sampler f = sampler;
+  const GridMetric g = metric;
+  const View3 ax = aperture.x, ay = aperture.y, az = aperture.z;
+  const IndexBox inner = interior_cells(metric);
+  const int lo0 = inner.begin[0], lo1 = inner.begin[1], lo2 = inner.begin[2];
+  const int hi0 = inner.end[0], hi1 = inner.end[1], hi2 = inner.end[2];
+  double dropped = 0;
+  Kokkos::parallel_reduce(
+      "bodies::kept_fractions", policy(cells_with_ghosts(metric)), KOKKOS_LAMBDA(int i, int j, int k, double& acc) {
+        if (!next_to_divided(parts, i, j, k)) return;
+        const bool inside = i >= lo0 && i < hi0 && j >= lo1 && j < hi1 && k >= lo2 && k < hi2;
+        FluidParts own, scratch;
+        Real v = fluid_fraction(i, j, k);
+        if (parts(i, j, k) > 1) {
+          label_fluid_parts(f, i, j, k, own);
+          const Real whole = v;
+          v = kept_fluid_fraction(f, i, j, k, own);
+          if (inside) acc += (whole - v) * g.volume(i, j, k);
+        }
+        bool surface = kept_cell_surface(f, parts, i, j, k, own, scratch).area > 0;
+        if (v > 0 && ax(i, j, k) == 0 && ax(i + 1, j, k) == 0 && ay(i, j, k) == 0 && ay(i, j + 1, k) == 0 &&
+            az(i, j, k) == 0 && az(i, j, k + 1) == 0) {
+          v = 0;
+          surface = false;
+        }
+        fluid_fraction(i, j, k) = kmath::fmin(kmath::fmax(v, Real(0)), Real(1));
+        has_surface(i, j, k) = (surface && inside) ? 1 : 0;
+      },
+      dropped);
+  return dropped;
+}
+
 // Compacts the flagged interior cells into the surface list, in lexicographic (i, j, k) order.
 EmbeddedSurface compact_surface(const GridMetric& metric, const IntView3& has_surface, const IntView3& index) {
   const int n1 = metric.n[1], n2 = metric.n[2], ng = metric.ng;
@@ -166,15 +254,24 @@ EmbeddedSurface compact_surface(const GridMetric& metric, const IntView3& has_su
   return s;
 }
 
+// parts: empty when no cell is divided.
 template <class Sampler>
-void fill_surface(const Sampler& sampler, const EmbeddedSurface& s) {
+void fill_surface(const Sampler& sampler, const EmbeddedSurface& s, const IntView3& parts) {
   const Sampler f = sampler;
   const IndexList3 cell = s.cell;
   const VectorList av = s.area_vector, ce = s.centroid;
   const View1 ar = s.area;
+  const bool any_divided = parts.data() != nullptr;
   Kokkos::parallel_for(
       "bodies::embedded_surface", Kokkos::RangePolicy<ExecSpace>(0, s.size), KOKKOS_LAMBDA(int m) {
-        const CellSurface c = cell_surface(f, cell(m, 0), cell(m, 1), cell(m, 2));
+        const int i = cell(m, 0), j = cell(m, 1), k = cell(m, 2);
+        CellSurface c;
+        if (any_divided && next_to_divided(parts, i, j, k)) {
+          FluidParts own, scratch;
+          c = kept_cell_surface(f, parts, i, j, k, own, scratch);
+        } else {
+          c = cell_surface(f, i, j, k);
+        }
         for (int e = 0; e < 3; ++e) {
           av(m, e) = c.area_vector[e];
           ce(m, e) = c.centroid[e];
@@ -244,15 +341,22 @@ CutCellGeometry compute(const GridMetric& metric, const Sampler& sampler, const 
   geo.small_cell_threshold = opt.small_cell_threshold;
   geo.subdivisions = sampler.lattice.s;
 
+  IntView3 parts;  // allocated only when some cell is divided
   {
     const View3 node_phi = node_values(sampler, metric);
     fill_apertures(sampler, metric, node_phi, aperture);
     IntView3 has_surface("bodies::has_surface", np[0], np[1], np[2]);
     fill_fractions(sampler, metric, node_phi, fluid_fraction, aperture, has_surface);
+    IntView3 counted("bodies::fluid_parts", np[0], np[1], np[2]);
+    if (count_fluid_parts(sampler, metric, node_phi, counted) > 0) {
+      parts = counted;
+      keep_parts_apertures(sampler, metric, parts, aperture);
+      geo.dropped_volume = keep_parts_fractions(sampler, metric, parts, fluid_fraction, aperture, has_surface);
+    }
     geo.surface_index = IntView3("bodies::surface_index", np[0], np[1], np[2]);
     geo.surface = compact_surface(metric, has_surface, geo.surface_index);
   }
-  fill_surface(sampler, geo.surface);
+  fill_surface(sampler, geo.surface, parts);
   const Real threshold = opt.small_cell_threshold;
   fill_merge_targets(metric, fluid_fraction, geo.surface, threshold);
 
@@ -290,6 +394,12 @@ CutCellGeometry compute(const GridMetric& metric, const Sampler& sampler, const 
   Kokkos::parallel_reduce(
       "bodies::solid_count", policy(interior_cells(metric)),
       KOKKOS_LAMBDA(int i, int j, int k, long& acc) { acc += fluid_fraction(i, j, k) == 0 ? 1 : 0; }, counts[2]);
+  if (parts.data()) {
+    const IntView3 pc = parts;
+    Kokkos::parallel_reduce(
+        "bodies::divided_count", policy(interior_cells(metric)),
+        KOKKOS_LAMBDA(int i, int j, int k, long& acc) { acc += pc(i, j, k) > 1 ? 1 : 0; }, geo.divided_cells);
+  }
   geo.cut_cells = counts[0];
   geo.small_cells = counts[1];
   geo.solid_cells = counts[2];

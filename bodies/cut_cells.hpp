@@ -382,11 +382,300 @@ KOKKOS_INLINE_FUNCTION CellSurface cell_surface(const Sampler& f, int i, int j, 
   return out;
 }
 
+// ---- Cells that the body divides into separate fluid parts.
+// A body thinner than a cell (a wedge's chine, a plate, a fin) can leave fluid on both of its
+// sides inside one cell. As one control volume, that cell joins the two sides: the flow passes
+// through the body, through the cell's small openings, and a 2 mm x 21 mm cell at the 25-degree
+// chine of the Yettou drop carried air through the wedge at 100 m/s until the run stopped
+// (docs/bodies.md, section 3). Such a cell keeps only its largest part, by fluid volume: the
+// others count as solid, and so do the openings that lead into them, from both sides. The parts
+// are the connected components of the fluid vertices of the cell's sampling lattice, joined along
+// the edges of the Kuhn tetrahedra (the seven directions with components in {0, 1}): the fluid part
+// of a tetrahedron under a linear interpolant is convex and holds its fluid vertices, so two
+// tetrahedra share fluid exactly when they share a fluid vertex. A body thinner than a sub-cell is
+// not seen here any more than in the fractions (the tip of a chine within h/s of its edge).
+
+constexpr int kMaxSubdivisions = 8;                 // the local arrays below are sized for it
+constexpr int kMaxCellVertices = (kMaxSubdivisions + 1) * (kMaxSubdivisions + 1) * (kMaxSubdivisions + 1);
+constexpr int kMaxFluidParts = 8;                   // a cell with more is left whole
+
+// The fluid vertices of one cell's lattice ((s + 1)^3 of them, index a + n (b + n c), n = s + 1),
+// as a union-find forest: parent -1 for a solid vertex.
+struct FluidParts {
+  short parent[kMaxCellVertices];
+  int n = 0;      // lattice vertices per axis, s + 1
+  int parts = 0;  // connected fluid parts (0: no fluid vertex)
+  int kept = -1;  // the root of the part the cell keeps
+  KOKKOS_INLINE_FUNCTION int root(int v) const {
+    while (parent[v] != v) v = parent[v];
+    return v;
+  }
+  KOKKOS_INLINE_FUNCTION int vertex(int a, int b, int c) const { return a + n * (b + n * c); }
+  // Whether the fluid at local lattice vertex (a, b, c) belongs to the kept part.
+  KOKKOS_INLINE_FUNCTION bool kept_vertex(int a, int b, int c) const {
+    const int v = vertex(a, b, c);
+    return parent[v] >= 0 && root(v) == kept;
+  }
+};
+
+namespace cut {
+
+// The index (0..3) of a fluid vertex of a tetrahedron or triangle, -1 if none.
+KOKKOS_INLINE_FUNCTION int a_fluid_vertex(const Real* p, int n) {
+  for (int m = 0; m < n; ++m)
+    if (fluid(p[m])) return m;
+  return -1;
+}
+
+}  // namespace cut
+
+// Labels the fluid parts of cell (i, j, k) and picks the kept one (the largest by volume; the
+// lower root on a tie). s <= kMaxSubdivisions (check_arguments).
+template <class Sampler>
+KOKKOS_INLINE_FUNCTION void label_fluid_parts(const Sampler& f, int i, int j, int k, FluidParts& out) {
+  const int s = f.lattice.s, n = s + 1;
+  const int base[3] = {s * i, s * j, s * k};
+  out.n = n;
+  for (int c = 0; c < n; ++c)
+    for (int b = 0; b < n; ++b)
+      for (int a = 0; a < n; ++a) {
+        const int v = out.vertex(a, b, c);
+        out.parent[v] = cut::fluid(f(base[0] + a, base[1] + b, base[2] + c)) ? short(v) : short(-1);
+      }
+  for (int c = 0; c < n; ++c)
+    for (int b = 0; b < n; ++b)
+      for (int a = 0; a < n; ++a) {
+        const int v = out.vertex(a, b, c);
+        if (out.parent[v] < 0) continue;
+        for (int e = 1; e < 8; ++e) {
+          const int a2 = a + (e & 1), b2 = b + ((e >> 1) & 1), c2 = c + (e >> 2);
+          if (a2 >= n || b2 >= n || c2 >= n) continue;
+          const int w = out.vertex(a2, b2, c2);
+          if (out.parent[w] < 0) continue;
+          const int rv = out.root(v), rw = out.root(w);
+          if (rv < rw) out.parent[rw] = short(rv);
+          if (rw < rv) out.parent[rv] = short(rw);
+        }
+      }
+  // Each part's fluid volume, from the tetrahedra (each holds fluid of one part only).
+  int roots[kMaxFluidParts];
+  Real volume[kMaxFluidParts];
+  int parts = 0;
+  bool overflow = false;
+  for (int c = 0; c < s; ++c)
+    for (int b = 0; b < s; ++b)
+      for (int a = 0; a < s; ++a) {
+        Real phi[8];
+        for (int m = 0; m < 8; ++m) phi[m] = f(base[0] + a + (m & 1), base[1] + b + ((m >> 1) & 1), base[2] + c + (m >> 2));
+        for (int t = 0; t < 6; ++t) {
+          int v[4];
+          cut::kuhn_tet(t, v);
+          const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
+          const int q = cut::a_fluid_vertex(p, 4);
+          if (q < 0) continue;
+          const int corner = v[q];
+          const int r = out.root(out.vertex(a + (corner & 1), b + ((corner >> 1) & 1), c + (corner >> 2)));
+          int slot = 0;
+          while (slot < parts && roots[slot] != r) ++slot;
+          if (slot == parts) {
+            if (parts == kMaxFluidParts) {
+              overflow = true;
+              continue;
+            }
+            roots[parts] = r;
+            volume[parts++] = 0;
+          }
+          volume[slot] += cut::tet_fluid_fraction(p);
+        }
+      }
+  out.parts = overflow ? 1 : parts;
+  out.kept = -1;
+  Real best = -1;
+  for (int m = 0; m < parts; ++m)
+    if (volume[m] > best || (volume[m] == best && roots[m] < out.kept)) {
+      best = volume[m];
+      out.kept = roots[m];
+    }
+  if (overflow) {  // left whole: every fluid vertex joins one part
+    int first = -1;
+    for (int v = 0; v < n * n * n; ++v)
+      if (out.parent[v] >= 0) {
+        if (first < 0) first = v;
+        out.parent[v] = short(first);
+      }
+    out.kept = first;
+  }
+}
+
+// The fluid fraction of a divided cell's kept part.
+template <class Sampler>
+KOKKOS_INLINE_FUNCTION Real kept_fluid_fraction(const Sampler& f, int i, int j, int k, const FluidParts& parts) {
+  const int s = f.lattice.s;
+  const int base[3] = {s * i, s * j, s * k};
+  Real sum = 0;
+  for (int c = 0; c < s; ++c)
+    for (int b = 0; b < s; ++b)
+      for (int a = 0; a < s; ++a) {
+        Real phi[8];
+        for (int m = 0; m < 8; ++m) phi[m] = f(base[0] + a + (m & 1), base[1] + b + ((m >> 1) & 1), base[2] + c + (m >> 2));
+        for (int t = 0; t < 6; ++t) {
+          int v[4];
+          cut::kuhn_tet(t, v);
+          const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
+          const int q = cut::a_fluid_vertex(p, 4);
+          if (q < 0 || !parts.kept_vertex(a + (v[q] & 1), b + ((v[q] >> 1) & 1), c + (v[q] >> 2))) continue;
+          sum += cut::tet_fluid_fraction(p);
+        }
+      }
+  return sum / (6 * s * s * s);
+}
+
+// Visits the fluid triangles of face (i, j, k) normal to d (the low face of cell (i, j, k)): for
+// each of the 2 s^2 triangles with fluid, visit(frac, lo_kept, hi_kept, centroid) with frac its
+// fluid area fraction, whether its fluid belongs to the kept part of the cell below (`lo`, the
+// cell i - e_d) and of the cell above (`hi`, the cell (i, j, k)), and its vertex mean. A null
+// FluidParts is a whole cell: everything kept.
+template <class Sampler, class Visit>
+KOKKOS_INLINE_FUNCTION void visit_face_triangles(const Sampler& f, int d, int i, int j, int k, const FluidParts* lo,
+                                                 const FluidParts* hi, Visit&& visit) {
+  const Lattice& L = f.lattice;
+  const int s = L.s;
+  int a1, a2;
+  cut::face_axes(d, a1, a2);
+  int lat[3] = {s * i, s * j, s * k};
+  const int b1 = lat[a1], b2 = lat[a2];
+  const int tri[2][3] = {{0, 1, 3}, {0, 2, 3}};  // the two triangles of a sub-face, along its diagonal
+  for (int u = 0; u < s; ++u)
+    for (int v = 0; v < s; ++v) {
+      Real phi[4], x[4][3];
+      for (int c = 0; c < 4; ++c) {
+        lat[a1] = b1 + u + (c & 1);
+        lat[a2] = b2 + v + (c >> 1);
+        phi[c] = f(lat[0], lat[1], lat[2]);
+        for (int e = 0; e < 3; ++e) x[c][e] = L.coord(e, lat[e]);
+      }
+      for (int t = 0; t < 2; ++t) {
+        const Real p[3] = {phi[tri[t][0]], phi[tri[t][1]], phi[tri[t][2]]};
+        const int q = cut::a_fluid_vertex(p, 3);
+        if (q < 0) continue;
+        const int c = tri[t][q];
+        int local[3];
+        local[a1] = u + (c & 1);
+        local[a2] = v + (c >> 1);
+        local[d] = s;
+        const bool lo_kept = !lo || lo->kept_vertex(local[0], local[1], local[2]);
+        local[d] = 0;
+        const bool hi_kept = !hi || hi->kept_vertex(local[0], local[1], local[2]);
+        Real centroid[3];
+        for (int e = 0; e < 3; ++e) centroid[e] = (x[tri[t][0]][e] + x[tri[t][1]][e] + x[tri[t][2]][e]) / 3;
+        visit(cut::triangle_fluid_fraction(p[0], p[1], p[2]), lo_kept, hi_kept, centroid);
+      }
+    }
+}
+
+// The open-area fraction of a face next to a divided cell: its triangles' fluid where both sides
+// keep it.
+template <class Sampler>
+KOKKOS_INLINE_FUNCTION Real kept_face_aperture(const Sampler& f, int d, int i, int j, int k, const FluidParts* lo,
+                                               const FluidParts* hi) {
+  Real sum = 0;
+  visit_face_triangles(f, d, i, j, k, lo, hi, [&](Real frac, bool lo_kept, bool hi_kept, const Real*) {
+    if (lo_kept && hi_kept) sum += frac;
+  });
+  const int s = f.lattice.s;
+  return Real(0.5) * sum / (s * s);
+}
+
+// The embedded surface of a cell next to (or itself) a divided cell: the cut polygons of its
+// kept part, and the openings it keeps that the cell across does not, which are walls now (the
+// body's normal into this cell). Their sum closes the kept part's polyhedron, so S still equals
+// the aperture differences. `parts`: the number of fluid parts of every padded cell (> 1:
+// divided); own, scratch: label storage.
+template <class Sampler>
+KOKKOS_INLINE_FUNCTION CellSurface kept_cell_surface(const Sampler& f, const IntView3& parts, int i, int j, int k,
+                                                     FluidParts& own, FluidParts& scratch) {
+  const Lattice& L = f.lattice;
+  const int s = L.s;
+  const int idx[3] = {i, j, k};
+  const bool divided = parts(i, j, k) > 1;
+  if (divided) label_fluid_parts(f, i, j, k, own);
+  CellSurface out;
+  Real moment[3] = {0, 0, 0};
+  const int base[3] = {s * i, s * j, s * k};
+  for (int c = 0; c < s; ++c)
+    for (int b = 0; b < s; ++b)
+      for (int a = 0; a < s; ++a) {
+        Real phi[8], x[8][3];
+        for (int m = 0; m < 8; ++m) {
+          const int l[3] = {base[0] + a + (m & 1), base[1] + b + ((m >> 1) & 1), base[2] + c + (m >> 2)};
+          phi[m] = f(l[0], l[1], l[2]);
+          for (int e = 0; e < 3; ++e) x[m][e] = L.coord(e, l[e]);
+        }
+        for (int t = 0; t < 6; ++t) {
+          int v[4];
+          cut::kuhn_tet(t, v);
+          const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
+          const int q = cut::a_fluid_vertex(p, 4);
+          if (q < 0 || (divided && !own.kept_vertex(a + (v[q] & 1), b + ((v[q] >> 1) & 1), c + (v[q] >> 2)))) continue;
+          const Real xt[4][3] = {{x[v[0]][0], x[v[0]][1], x[v[0]][2]},
+                                 {x[v[1]][0], x[v[1]][1], x[v[1]][2]},
+                                 {x[v[2]][0], x[v[2]][1], x[v[2]][2]},
+                                 {x[v[3]][0], x[v[3]][1], x[v[3]][2]}};
+          cut::add_tet_cut(xt, p, out.area_vector, out.area, moment);
+        }
+      }
+  // The six faces: side 0 the low face (the cell across is below), 1 the high face.
+  const int np[3] = {int(parts.extent(0)), int(parts.extent(1)), int(parts.extent(2))};
+  for (int d = 0; d < 3; ++d)
+    for (int side = 0; side < 2; ++side) {
+      int nb[3] = {i, j, k};
+      nb[d] += side ? 1 : -1;
+      const bool across_divided = nb[d] >= 0 && nb[d] < np[d] && parts(nb[0], nb[1], nb[2]) > 1;
+      if (!across_divided && !divided) continue;
+      if (across_divided) label_fluid_parts(f, nb[0], nb[1], nb[2], scratch);
+      const FluidParts* here = divided ? &own : nullptr;
+      const FluidParts* there = across_divided ? &scratch : nullptr;
+      int face[3] = {i, j, k};
+      face[d] += side;
+      int a1, a2;
+      cut::face_axes(d, a1, a2);
+      const Real triangle_area = Real(0.5) * L.g.width[a1](idx[a1]) * L.g.width[a2](idx[a2]) / (s * s);
+      const Real into_cell = side ? Real(-1) : Real(1);
+      visit_face_triangles(f, d, face[0], face[1], face[2], side ? here : there, side ? there : here,
+                           [&](Real frac, bool lo_kept, bool hi_kept, const Real* centroid) {
+                             const bool kept_here = side ? lo_kept : hi_kept, kept_there = side ? hi_kept : lo_kept;
+                             if (!kept_here || kept_there) return;
+                             const Real area = frac * triangle_area;
+                             out.area_vector[d] += into_cell * area;
+                             out.area += area;
+                             for (int e = 0; e < 3; ++e) moment[e] += area * centroid[e];
+                           });
+    }
+  for (int e = 0; e < 3; ++e)
+    out.centroid[e] = out.area > 0 ? moment[e] / out.area : L.g.centre[e](idx[e]);
+  return out;
+}
+
+// Whether cell (i, j, k) or one of its six neighbours is divided: its fractions or surface follow
+// from the kept parts.
+KOKKOS_INLINE_FUNCTION bool next_to_divided(const IntView3& parts, int i, int j, int k) {
+  if (parts(i, j, k) > 1) return true;
+  const int np[3] = {int(parts.extent(0)), int(parts.extent(1)), int(parts.extent(2))};
+  for (int d = 0; d < 3; ++d)
+    for (int o = -1; o <= 1; o += 2) {
+      int n[3] = {i, j, k};
+      n[d] += o;
+      if (n[d] >= 0 && n[d] < np[d] && parts(n[0], n[1], n[2]) > 1) return true;
+    }
+  return false;
+}
+
 // ---- The driver.
 
 struct CutCellOptions {
-  // s: sub-cells per cell and axis. 1 samples phi at the cell corners only; the error near edges
-  // and corners of the body falls as (h / s)^2 (docs/bodies.md has the measured table).
+  // s: sub-cells per cell and axis, 1 to kMaxSubdivisions. 1 samples phi at the cell corners
+  // only; the error near edges and corners of the body falls as (h / s)^2 (docs/bodies.md has the
+  // measured table).
   int subdivisions = 2;
   // Cells with 0 < fluid_fraction < this are "small" (docs/bodies.md, the small-cell problem).
   double small_cell_threshold = 0.1;
@@ -413,6 +702,8 @@ struct CutCellGeometry {
   Real total_area_vector[3] = {0, 0, 0};  // sum of S: 0 for a body inside the domain (a closed surface)
   long cut_cells = 0;       // interior cells with 0 < f < 1
   long small_cells = 0;     // interior cells with 0 < f < threshold
+  long divided_cells = 0;   // interior cells the body divides into separate fluid parts (each keeps its largest)
+  double dropped_volume = 0;  // m^3 of fluid the divided cells gave up (counted in body_volume)
   long solid_cells = 0;     // interior cells with f = 0
   double small_cell_threshold = 0.1;
   int subdivisions = 1;

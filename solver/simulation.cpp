@@ -18,6 +18,17 @@ namespace plunge::solver {
 
 namespace fs = std::filesystem;
 
+namespace {
+// "N cut cells, M solid, K small[, D divided]", for the case check and the run's log.
+std::string cut_cell_summary(const bodies::CutCellGeometry& geo) {
+  std::string s = std::to_string(geo.cut_cells) + " cut cells, " + std::to_string(geo.solid_cells) + " solid, " +
+                  std::to_string(geo.small_cells) + " small";
+  if (geo.divided_cells > 0)
+    s += ", " + std::to_string(geo.divided_cells) + " divided by a thin part of the body (each keeps its largest fluid part)";
+  return s;
+}
+}  // namespace
+
 Simulation::Simulation(const Case& c)
     : case_(c), grid_(c.axis[0], c.axis[1], c.axis[2]), fields_(grid_) {}
 
@@ -42,8 +53,8 @@ CaseCheck Simulation::check(const Case& c) {
   r.body_checked = true;
   std::ostringstream s;
   const auto& geo = body.geometry();
-  s << to_string(c.body.type) << ": " << geo.cut_cells << " cut cells, " << geo.solid_cells << " solid, "
-    << geo.small_cells << " small; volume " << geo.body_volume / body.span() << (grid.is_2d() ? " m^2" : " m^3");
+  s << to_string(c.body.type) << ": " << cut_cell_summary(geo) << "; volume " << geo.body_volume / body.span()
+    << (grid.is_2d() ? " m^2" : " m^3");
   if (!body.probe_names().empty()) s << "; probes on the surface: " << body.probe_names().size();
   r.body = s.str();
   return r;
@@ -387,8 +398,8 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
 
   if (body_) {
     const auto& geo = body_->geometry();
-    log << "  body " << to_string(case_.body.type) << ": " << geo.cut_cells << " cut cells, " << geo.solid_cells
-        << " solid, " << geo.small_cells << " small; volume " << geo.body_volume / body_->span()
+    log << "  body " << to_string(case_.body.type) << ": " << cut_cell_summary(geo) << "; volume "
+        << geo.body_volume / body_->span()
         << (grid_.is_2d() ? " m^2" : " m^3") << "; motion " << to_string(case_.motion.mode) << "\n";
     const PressureSolveStats& ip = flow_->initial_projection_stats();
     if (!restart)

@@ -311,11 +311,16 @@ TEST(Bodies, CutCellAccuracyTable) {
   double previous = 0;
   for (int s : {1, 2, 4, 8}) {
     const Cut w = run_cut(grid, wedge, s);
-    const double err = std::abs(w.geo.body_volume / span(grid) - exact) / exact;
-    std::printf("wedge h = 0.01, s = %d: relative area error %.2e\n", s, err);
+    // The reconstruction's error: without the fluid that cells divided by the chines' tips gave
+    // up (an O(h^2) part of a cell each, whatever s: Bodies.ThinPartsDoNotJoinTheFluidOnBothSides).
+    const double err = std::abs((w.geo.body_volume - w.geo.dropped_volume) / span(grid) - exact) / exact;
+    std::printf("wedge h = 0.01, s = %d: relative area error %.2e (%ld divided cells gave up %.2e of it)\n", s, err,
+                w.geo.divided_cells, w.geo.dropped_volume / span(grid) / exact);
     if (s > 1) {
       EXPECT_LT(err, previous) << "s = " << s;  // finer sampling, smaller vertex error
     }
+    // The divided cells at the chines keep S equal to the aperture differences.
+    EXPECT_LT(check_consistency(grid, w).worst_mismatch, 1e-12) << "s = " << s;
     previous = err;
   }
   const BodyShape circle = shape_of(make_cylinder_y(0.2), RigidTransform::translation_by(0.0123, 0, 0.0971));
@@ -333,6 +338,45 @@ TEST(Bodies, CutCellAccuracyTable) {
     EXPECT_GT(errors[level] / errors[level + 1], 3.0);
     EXPECT_LT(errors[level] / errors[level + 1], 5.5);
   }
+}
+
+TEST(Bodies, ThinPartsDoNotJoinTheFluidOnBothSides) {
+  // A plate 0.4 of a cell thick inside one row of cells (h = 0.1 m, s = 4): z in [0.52, 0.56] m
+  // of the cells [0.5, 0.6], x in [0.31, 0.69]. The cells 4 and 5 hold fluid below it (0.2 of the
+  // cell) and above it (0.4) and nothing around it: as one control volume each would join the two
+  // sides through the plate, as the 21 mm cells at the Yettou wedge's chine did (docs/bodies.md,
+  // section 3). Each keeps its larger part, the upper one, exactly: phi is linear in the sub-cells
+  // the plate's faces cross. The end cells 3 and 6 are whole: their fluid goes around the ends.
+  const Grid grid(uniform_axis(0, 1, 10), uniform_axis(0, 0.1, 1), uniform_axis(0, 1, 10));
+  const double h = 0.1, volume = h * h * 0.1;
+  const BodyShape plate = shape_of(placed(make_box(0.19, 0.2, 0.02), RigidTransform::translation_by(0.5, 0.05, 0.54)));
+  const Cut c = run_cut(grid, plate, 4);
+  EXPECT_EQ(c.geo.divided_cells, 2);
+  EXPECT_NEAR(c.geo.dropped_volume, 2 * 0.2 * volume, 1e-15);
+  auto f = Kokkos::create_mirror_view_and_copy(HostSpace(), c.fraction);
+  auto ax = Kokkos::create_mirror_view_and_copy(HostSpace(), c.aperture.x);
+  auto az = Kokkos::create_mirror_view_and_copy(HostSpace(), c.aperture.z);
+  auto index = Kokkos::create_mirror_view_and_copy(HostSpace(), c.geo.surface_index);
+  auto sv = Kokkos::create_mirror_view_and_copy(HostSpace(), c.geo.surface.area_vector);
+  const int g = grid.metric().ng, j = g, k = g + 5;
+  for (int i = g + 4; i <= g + 5; ++i) {
+    EXPECT_NEAR(f(i, j, k), 0.4, 1e-12) << "cell " << i - g;
+    EXPECT_EQ(az(i, j, k), 0.0) << "the face below the plate's cell " << i - g << " leads into the dropped part";
+    EXPECT_EQ(az(i, j, k + 1), 1.0) << "cell " << i - g;
+    // The cell below sees the closed face as a wall, its normal into that cell's fluid (-z).
+    ASSERT_GE(index(i, j, k - 1), 0) << "cell " << i - g;
+    EXPECT_NEAR(sv(index(i, j, k - 1), 2), -h * 0.1, 1e-15);
+  }
+  // The x-faces of the divided cells keep the upper part only, the end cells' sides included.
+  for (int i = g + 4; i <= g + 6; ++i) EXPECT_NEAR(ax(i, j, k), 0.4, 1e-12) << "face " << i - g;
+  EXPECT_GT(f(g + 3, j, k), 0.6) << "an end cell, whole";
+  const Consistency k_all = check_consistency(grid, c);
+  EXPECT_LT(k_all.worst_mismatch, 1e-12);
+  EXPECT_EQ(k_all.bad_faces, 0);
+  EXPECT_EQ(k_all.bad_fraction, 0);
+  for (int e = 0; e < 3; ++e) EXPECT_LT(std::abs(c.geo.total_area_vector[e]), 1e-13 * k_all.total_abs);
+  // With s = 1 (cell corners only) the plate is not seen at all: nothing is divided.
+  EXPECT_EQ(run_cut(grid, plate, 1).geo.divided_cells, 0);
 }
 
 TEST(Bodies, SmallCellsHaveAFlooredVolumeAndAMergeTarget) {
