@@ -71,12 +71,13 @@ add_library(plunge::kernels ALIAS plunge_kernels)
 add_subdirectory(analysis)
 
 # Host-only code (the TOML document and the case read from it, the grid axes, the divergence
-# guard, STL files): it includes no Kokkos header and links no Kokkos, so the host compiler builds
+# guard, STL files, sweeps): it includes no Kokkos header and links no Kokkos, so the host compiler builds
 # it in a CUDA build too (nvcc's host pass fails on toml++).
 set(PLUNGE_HOST_SOURCES
   ${PROJECT_SOURCE_DIR}/solver/toml_tree.cpp ${PROJECT_SOURCE_DIR}/solver/case.cpp
   ${PROJECT_SOURCE_DIR}/solver/axis_spec.cpp ${PROJECT_SOURCE_DIR}/solver/divergence_guard.cpp
-  ${PROJECT_SOURCE_DIR}/solver/memory_estimate.cpp ${PROJECT_SOURCE_DIR}/bodies/stl_reader.cpp)
+  ${PROJECT_SOURCE_DIR}/solver/memory_estimate.cpp ${PROJECT_SOURCE_DIR}/solver/sweep.cpp
+  ${PROJECT_SOURCE_DIR}/bodies/stl_reader.cpp)
 add_library(plunge_host STATIC ${PLUNGE_HOST_SOURCES})
 target_include_directories(plunge_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(plunge_host PUBLIC cxx_std_17)

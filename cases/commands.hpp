@@ -7,4 +7,5 @@ namespace plunge::cli {
 void register_run(CLI::App& app);
 void register_theory(CLI::App& app);
 void register_analyze(CLI::App& app);
+void register_sweep(CLI::App& app);
 }  // namespace plunge::cli

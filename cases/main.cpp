@@ -13,11 +13,13 @@ int main(int argc, char** argv) {
       "  plunge run                       run the built-in default case (cases/default.toml)\n"
       "  plunge run cases/dam_break.toml  run a case file; output in runs/<name>/\n"
       "  plunge theory --deadrise 30 --mass 4.6842 --v0 5.5\n"
+      "  plunge sweep cases/wedge_drop_half.toml --vary motion.velocity=[0,0,-4],[0,0,-5.5]\n"
       "  plunge analyze runs/wedge-*"};
   app.require_subcommand(1);
   plunge::cli::register_run(app);
   plunge::cli::register_theory(app);
   plunge::cli::register_analyze(app);
+  plunge::cli::register_sweep(app);
   // A first word that is no command would reach CLI11 as a stray argument, which answers "A
   // subcommand is required" as if none had been given: name the word and the commands instead.
   if (argc > 1 && argv[1][0] != '-') {

@@ -72,6 +72,14 @@ BodyMotion::BodyMotion(const Grid& grid, const Case& c, const CellField& fluid_f
     throw std::runtime_error(c.source + ": [body] lies outside the grid (no cut cells): check body.position" +
                              (b.type == BodyType::stl ? " and the units of " + b.stl_file + " (metres)" : std::string()));
 
+  auto centroid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), geometry_.surface.centroid);
+  surface_points_.resize(geometry_.surface.size);
+  for (int n = 0; n < geometry_.surface.size; ++n)
+    surface_points_[n] = {centroid(n, 0), centroid(n, 1), centroid(n, 2)};
+  // A wedge's keel is its origin: the exact lowest point (surface centroids lie a little above it).
+  if (b.type == BodyType::wedge || b.type == BodyType::asymmetric_wedge)
+    surface_points_.push_back({b.position[0], b.position[1], b.position[2]});
+
   bodies::RigidBodySettings s;
   s.name = c.source + " [body]";
   s.mode = mode_of(c.motion.mode);
@@ -86,20 +94,32 @@ BodyMotion::BodyMotion(const Grid& grid, const Case& c, const CellField& fluid_f
   for (int a = 0; a < 6; ++a) s.added_mass[a] = b.added_mass[a];
   if (b.half_model) s = bodies::half_model(s);
   const Eigen::Vector3d origin(b.position[0], b.position[1], b.position[2]);
-  const Eigen::Vector3d velocity(c.motion.velocity[0], c.motion.velocity[1], c.motion.velocity[2]);
+  Eigen::Vector3d velocity(c.motion.velocity[0], c.motion.velocity[1], c.motion.velocity[2]);
+  if (c.motion.v0) velocity[2] = -start_speed(c);
   body_ = std::make_unique<bodies::RigidBody>(s, bodies::initial_state(s, origin, b.pitch_deg, velocity, c.motion.pitch_rate));
   for (const auto& w : body_->warnings()) std::cerr << "plunge: warning: " << w << "\n";
   attitude0_ = body_->state().attitude;
   for (int a = 0; a < 3; ++a) com_grid_[a] = body_->state().position[a];  // grid = inertial at t = 0
 
-  auto centroid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), geometry_.surface.centroid);
-  surface_points_.resize(geometry_.surface.size);
-  for (int n = 0; n < geometry_.surface.size; ++n)
-    surface_points_[n] = {centroid(n, 0), centroid(n, 1), centroid(n, 2)};
   place_probes(grid, c);
-  // A wedge's keel is its origin: the exact lowest point (surface centroids lie a little above it).
-  if (b.type == BodyType::wedge || b.type == BodyType::asymmetric_wedge)
-    surface_points_.push_back({b.position[0], b.position[1], b.position[2]});
+}
+
+double BodyMotion::start_speed(const Case& c) const {
+  // [motion] v0 is the downward speed at first contact: a free body falls the gap d between its
+  // lowest point and the undisturbed level first, gaining v0^2 - v_start^2 = 2 g d (in vacuum:
+  // the air under a wedge slows it by a few mm/s more, docs/validation.md's Yettou drop).
+  const double v0 = *c.motion.v0;
+  if (c.motion.mode != MotionMode::free) return v0;
+  double lowest = 1e300;
+  for (const auto& r : surface_points_) lowest = std::min(lowest, r[2]);
+  const double gap = lowest - c.water.level.value_or(0.0), g = c.fluids.gravity;
+  if (gap <= 0) return v0;  // starts in the water
+  const double v2 = v0 * v0 - 2 * g * gap;
+  if (v2 < 0)
+    throw std::runtime_error(c.source + ": motion.v0 = " + std::to_string(v0) + " m/s is less than the speed of a fall from rest over " +
+                             "the body's gap to the water (" + std::to_string(gap) + " m: " + std::to_string(std::sqrt(2 * g * gap)) +
+                             " m/s): lower the body (body.position) or raise v0");
+  return std::sqrt(v2);
 }
 
 void BodyMotion::place_probes(const Grid& grid, const Case& c) {

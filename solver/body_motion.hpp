@@ -55,6 +55,7 @@ class BodyMotion : public BodyCoupling {
 
  private:
   const bodies::RigidBodyState& state(bool trial) const { return trial ? body_->trial() : body_->state(); }
+  double start_speed(const Case& c) const;  // [motion] v0 as the initial downward speed
   void place_probes(const Grid& grid, const Case& c);
   const Grid& grid_;
   Case case_;

@@ -627,6 +627,15 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     c.motion.mode = m.choice("mode", c.motion.mode, modes);
     c.motion.velocity = triple(m, "velocity", c.motion.velocity);
     c.motion.pitch_rate = m.number("pitch_rate", c.motion.pitch_rate, -huge, huge);
+    if (m.node("v0")) {
+      c.motion.v0 = m.number("v0", 0, 0, huge, true);
+      if (c.motion.mode == MotionMode::fixed)
+        m.fail_at(m.node("v0"), "v0", "needs mode = \"prescribed\" or \"free\" (a fixed body does not move)");
+      if (m.node("velocity") && c.motion.velocity[2] != 0)
+        m.fail_at(m.node("v0"), "v0", "and velocity's z both set the downward speed: give one of them");
+      if (!c.water.level)
+        m.fail_at(m.node("v0"), "v0", "needs [water] level (it is the speed where the body reaches the undisturbed level)");
+    }
     c.motion.free_dofs = m.strings("free_dofs");
     const std::set<std::string> dofs{"surge", "sway", "heave", "roll", "pitch", "yaw"};
     for (const auto& d : c.motion.free_dofs)

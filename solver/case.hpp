@@ -85,6 +85,7 @@ struct Motion {
   MotionMode mode = MotionMode::fixed;
   std::array<double, 3> velocity{0, 0, 0};  // m/s, inertial
   double pitch_rate = 0;                    // rad/s, about y
+  std::optional<double> v0;                 // m/s, downward at first contact (replaces velocity's z)
   std::vector<std::string> free_dofs;       // subset of surge, sway, heave, roll, pitch, yaw
 };
 

@@ -19,10 +19,10 @@
 //   fluid response potentials (a free body with the computed added mass): 1 cell per unit
 //     motion, at most 3 translations and 3 rotations (2 and 1 in 2D)
 //   body (bodies/cut_cells.cpp): vof_fraction 1 cell and surface_index 1 int, held; node phi
-//     1 node and has_surface 1 int while the cut cells are computed, with the fields above held
-//     = 3; an STL body adds its lattice phi, prod (s (n_d + 4) + 1) with s = 2 sub-cells, twice
+//     1 node, has_surface and the fluid parts' count 2 int while the cut cells are computed, with
+//     the fields above held = 3.5; an STL body adds its lattice phi, prod (s (n_d + 4) + 1) with s = 2 sub-cells, twice
 //     (the host table and the view), for the start-up too (16 per cell in 3D)
-// That is about 76 doubles, 610 bytes, per padded cell for an analytic body in 3D. Left out: the
+// That is about 76.5 doubles, 612 bytes, per padded cell for an analytic body in 3D. Left out: the
 // body's surface lists (one entry per cut cell), the 1-D metric, the coarsest level's dense
 // inverse (at most 64 x 64), the output's copy of one field's interior at a time.
 #include "solver/memory_estimate.hpp"
@@ -102,7 +102,7 @@ MemoryEstimate estimate_memory(const Case& c) {
     if (motions) parts.push_back({"added-mass potentials", motions * s.cell});
   }
   if (c.body.type != BodyType::none) {
-    double body = 2 * 0.5 * s.cell + s.cell + s.node;  // two int fields, vof_fraction, node phi
+    double body = 3 * 0.5 * s.cell + s.cell + s.node;  // three int fields, vof_fraction, node phi
     if (c.body.type == BodyType::stl) {
       const int sub = 2;  // bodies::CutCellOptions::subdivisions
       double lattice = 1;
