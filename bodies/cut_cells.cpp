@@ -199,7 +199,7 @@ double keep_parts_fractions(const Sampler& sampler, const GridMetric& metric, co
         if (parts(i, j, k) > 1) {
           label_fluid_parts(f, i, j, k, own);
           const Real whole = v;
-          v = kept_fluid_fraction(f, i, j, k, own);
+          v = own.kept_fraction;
           if (inside) acc += (whole - v) * g.volume(i, j, k);
         }
         bool surface = kept_cell_surface(f, parts, i, j, k, own, scratch).area > 0;

@@ -343,45 +343,6 @@ KOKKOS_INLINE_FUNCTION Real face_aperture(const Sampler& f, int d, int i, int j,
   return face_aperture(f, corners, d, i, j, k);
 }
 
-// The embedded surface inside cell (i, j, k): area vector (into the fluid), area, centroid.
-struct CellSurface {
-  Real area_vector[3] = {0, 0, 0};
-  Real area = 0;
-  Real centroid[3] = {0, 0, 0};
-};
-
-template <class Sampler>
-KOKKOS_INLINE_FUNCTION CellSurface cell_surface(const Sampler& f, int i, int j, int k) {
-  const Lattice& L = f.lattice;
-  const int s = L.s;
-  const int base[3] = {s * i, s * j, s * k};
-  CellSurface out;
-  Real moment[3] = {0, 0, 0};
-  for (int a = 0; a < s; ++a)
-    for (int b = 0; b < s; ++b)
-      for (int c = 0; c < s; ++c) {
-        Real phi[8], x[8][3];
-        for (int m = 0; m < 8; ++m) {
-          const int l[3] = {base[0] + a + (m & 1), base[1] + b + ((m >> 1) & 1), base[2] + c + (m >> 2)};
-          phi[m] = f(l[0], l[1], l[2]);
-          for (int e = 0; e < 3; ++e) x[m][e] = L.coord(e, l[e]);
-        }
-        for (int t = 0; t < 6; ++t) {
-          int v[4];
-          cut::kuhn_tet(t, v);
-          const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
-          const Real xt[4][3] = {{x[v[0]][0], x[v[0]][1], x[v[0]][2]},
-                                 {x[v[1]][0], x[v[1]][1], x[v[1]][2]},
-                                 {x[v[2]][0], x[v[2]][1], x[v[2]][2]},
-                                 {x[v[3]][0], x[v[3]][1], x[v[3]][2]}};
-          cut::add_tet_cut(xt, p, out.area_vector, out.area, moment);
-        }
-      }
-  for (int e = 0; e < 3; ++e)
-    out.centroid[e] = out.area > 0 ? moment[e] / out.area : L.g.centre[e](e == 0 ? i : (e == 1 ? j : k));
-  return out;
-}
-
 // ---- Cells that the body divides into separate fluid parts.
 // A body thinner than a cell (a wedge's chine, a plate, a fin) can leave fluid on both of its
 // sides inside one cell. As one control volume, that cell joins the two sides: the flow passes
@@ -406,6 +367,7 @@ struct FluidParts {
   int n = 0;      // lattice vertices per axis, s + 1
   int parts = 0;  // connected fluid parts (0: no fluid vertex)
   int kept = -1;  // the root of the part the cell keeps
+  Real kept_fraction = 0;  // its fluid volume over the cell's (a divided cell's fluid fraction)
   KOKKOS_INLINE_FUNCTION int root(int v) const {
     while (parent[v] != v) v = parent[v];
     return v;
@@ -428,6 +390,63 @@ KOKKOS_INLINE_FUNCTION int a_fluid_vertex(const Real* p, int n) {
 }
 
 }  // namespace cut
+
+// The embedded surface inside cell (i, j, k): area vector (into the fluid), area, centroid.
+struct CellSurface {
+  Real area_vector[3] = {0, 0, 0};
+  Real area = 0;
+  Real centroid[3] = {0, 0, 0};
+};
+
+// Adds the cut polygons of cell (i, j, k) to `out` and `moment` (area-weighted centroids): of the
+// whole cell, or of its kept part only when `keep` is given (a divided cell).
+template <class Sampler>
+KOKKOS_INLINE_FUNCTION void add_cell_polygons(const Sampler& f, int i, int j, int k, const FluidParts* keep,
+                                              CellSurface& out, Real moment[3]) {
+  const Lattice& L = f.lattice;
+  const int s = L.s;
+  const int base[3] = {s * i, s * j, s * k};
+  for (int a = 0; a < s; ++a)
+    for (int b = 0; b < s; ++b)
+      for (int c = 0; c < s; ++c) {
+        Real phi[8], x[8][3];
+        for (int m = 0; m < 8; ++m) {
+          const int l[3] = {base[0] + a + (m & 1), base[1] + b + ((m >> 1) & 1), base[2] + c + (m >> 2)};
+          phi[m] = f(l[0], l[1], l[2]);
+          for (int e = 0; e < 3; ++e) x[m][e] = L.coord(e, l[e]);
+        }
+        for (int t = 0; t < 6; ++t) {
+          int v[4];
+          cut::kuhn_tet(t, v);
+          const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
+          if (keep) {
+            const int q = cut::a_fluid_vertex(p, 4);
+            if (q < 0 || !keep->kept_vertex(a + (v[q] & 1), b + ((v[q] >> 1) & 1), c + (v[q] >> 2))) continue;
+          }
+          const Real xt[4][3] = {{x[v[0]][0], x[v[0]][1], x[v[0]][2]},
+                                 {x[v[1]][0], x[v[1]][1], x[v[1]][2]},
+                                 {x[v[2]][0], x[v[2]][1], x[v[2]][2]},
+                                 {x[v[3]][0], x[v[3]][1], x[v[3]][2]}};
+          cut::add_tet_cut(xt, p, out.area_vector, out.area, moment);
+        }
+      }
+}
+
+// The centroid from the moment, the cell's centre where there is no surface.
+KOKKOS_INLINE_FUNCTION void set_centroid(const GridMetric& g, int i, int j, int k, const Real moment[3], CellSurface& out) {
+  const int idx[3] = {i, j, k};
+  for (int e = 0; e < 3; ++e) out.centroid[e] = out.area > 0 ? moment[e] / out.area : g.centre[e](idx[e]);
+}
+
+template <class Sampler>
+KOKKOS_INLINE_FUNCTION CellSurface cell_surface(const Sampler& f, int i, int j, int k) {
+  CellSurface out;
+  Real moment[3] = {0, 0, 0};
+  add_cell_polygons(f, i, j, k, nullptr, out, moment);
+  set_centroid(f.lattice.g, i, j, k, moment, out);
+  return out;
+}
+
 
 // Labels the fluid parts of cell (i, j, k) and picks the kept one (the largest by volume; the
 // lower root on a tie). s <= kMaxSubdivisions (check_arguments).
@@ -491,11 +510,14 @@ KOKKOS_INLINE_FUNCTION void label_fluid_parts(const Sampler& f, int i, int j, in
   out.parts = overflow ? 1 : parts;
   out.kept = -1;
   Real best = -1;
-  for (int m = 0; m < parts; ++m)
+  for (int m = 0; m < parts; ++m) {
     if (volume[m] > best || (volume[m] == best && roots[m] < out.kept)) {
       best = volume[m];
       out.kept = roots[m];
     }
+  }
+  // All Kuhn tetrahedra of a cell have equal volumes (cell_fluid_fraction). Used where parts > 1.
+  out.kept_fraction = best / (6 * s * s * s);
   if (overflow) {  // left whole: every fluid vertex joins one part
     int first = -1;
     for (int v = 0; v < n * n * n; ++v)
@@ -507,28 +529,6 @@ KOKKOS_INLINE_FUNCTION void label_fluid_parts(const Sampler& f, int i, int j, in
   }
 }
 
-// The fluid fraction of a divided cell's kept part.
-template <class Sampler>
-KOKKOS_INLINE_FUNCTION Real kept_fluid_fraction(const Sampler& f, int i, int j, int k, const FluidParts& parts) {
-  const int s = f.lattice.s;
-  const int base[3] = {s * i, s * j, s * k};
-  Real sum = 0;
-  for (int c = 0; c < s; ++c)
-    for (int b = 0; b < s; ++b)
-      for (int a = 0; a < s; ++a) {
-        Real phi[8];
-        for (int m = 0; m < 8; ++m) phi[m] = f(base[0] + a + (m & 1), base[1] + b + ((m >> 1) & 1), base[2] + c + (m >> 2));
-        for (int t = 0; t < 6; ++t) {
-          int v[4];
-          cut::kuhn_tet(t, v);
-          const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
-          const int q = cut::a_fluid_vertex(p, 4);
-          if (q < 0 || !parts.kept_vertex(a + (v[q] & 1), b + ((v[q] >> 1) & 1), c + (v[q] >> 2))) continue;
-          sum += cut::tet_fluid_fraction(p);
-        }
-      }
-  return sum / (6 * s * s * s);
-}
 
 // Visits the fluid triangles of face (i, j, k) normal to d (the low face of cell (i, j, k)): for
 // each of the 2 s^2 triangles with fluid, visit(frac, lo_kept, hi_kept, centroid) with frac its
@@ -601,29 +601,7 @@ KOKKOS_INLINE_FUNCTION CellSurface kept_cell_surface(const Sampler& f, const Int
   if (divided) label_fluid_parts(f, i, j, k, own);
   CellSurface out;
   Real moment[3] = {0, 0, 0};
-  const int base[3] = {s * i, s * j, s * k};
-  for (int c = 0; c < s; ++c)
-    for (int b = 0; b < s; ++b)
-      for (int a = 0; a < s; ++a) {
-        Real phi[8], x[8][3];
-        for (int m = 0; m < 8; ++m) {
-          const int l[3] = {base[0] + a + (m & 1), base[1] + b + ((m >> 1) & 1), base[2] + c + (m >> 2)};
-          phi[m] = f(l[0], l[1], l[2]);
-          for (int e = 0; e < 3; ++e) x[m][e] = L.coord(e, l[e]);
-        }
-        for (int t = 0; t < 6; ++t) {
-          int v[4];
-          cut::kuhn_tet(t, v);
-          const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
-          const int q = cut::a_fluid_vertex(p, 4);
-          if (q < 0 || (divided && !own.kept_vertex(a + (v[q] & 1), b + ((v[q] >> 1) & 1), c + (v[q] >> 2)))) continue;
-          const Real xt[4][3] = {{x[v[0]][0], x[v[0]][1], x[v[0]][2]},
-                                 {x[v[1]][0], x[v[1]][1], x[v[1]][2]},
-                                 {x[v[2]][0], x[v[2]][1], x[v[2]][2]},
-                                 {x[v[3]][0], x[v[3]][1], x[v[3]][2]}};
-          cut::add_tet_cut(xt, p, out.area_vector, out.area, moment);
-        }
-      }
+  add_cell_polygons(f, i, j, k, divided ? &own : nullptr, out, moment);
   // The six faces: side 0 the low face (the cell across is below), 1 the high face.
   const int np[3] = {int(parts.extent(0)), int(parts.extent(1)), int(parts.extent(2))};
   for (int d = 0; d < 3; ++d)
@@ -651,8 +629,7 @@ KOKKOS_INLINE_FUNCTION CellSurface kept_cell_surface(const Sampler& f, const Int
                              for (int e = 0; e < 3; ++e) moment[e] += area * centroid[e];
                            });
     }
-  for (int e = 0; e < 3; ++e)
-    out.centroid[e] = out.area > 0 ? moment[e] / out.area : L.g.centre[e](idx[e]);
+  set_centroid(L.g, i, j, k, moment, out);
   return out;
 }
 
