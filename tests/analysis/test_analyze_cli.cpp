@@ -176,6 +176,31 @@ TEST(AnalyzeCli, WritesCsvAndPngFiles) {
   EXPECT_NE(out.str().find("wrote"), std::string::npos);
 }
 
+#ifdef PLUNGE_EXECUTABLE
+TEST(AnalyzeCli, ASweepFolderStandsForItsFinishedPoints) {
+  // A sweep's folder (plunge sweep, docs/sweeps.md): its manifest lists five points, four done
+  // (the synthetic runs v1..v4) and one failed. `plunge analyze FOLDER` analyses the four, in the
+  // manifest's order, exactly as when they are given by hand, and says which point it left out.
+  ScratchDir dir("analyze_sweep");
+  const std::vector<std::string> runs = write_runs(dir, 0.02);
+  std::string manifest = "case_source = \"x.toml\"\ncase_text = \"\"\n[[axis]]\nkey = \"motion.v0\"\n"
+                         "values = [\"1\", \"2\", \"3\", \"4\", \"5\"]\n";
+  for (const char* p : {"v1", "v2", "v3", "v4"})
+    manifest += std::string("[[point]]\nname = \"") + p + "\"\nstate = \"done\"\nwall_seconds = 1\nmessage = \"\"\n";
+  manifest += "[[point]]\nname = \"v5\"\nstate = \"failed\"\nwall_seconds = 1\nmessage = \"diverged\"\n";
+  std::ofstream(dir / "sweep.toml") << manifest;
+  const CommandResult by_hand = run_plunge("analyze " + runs[0] + " " + runs[1] + " " + runs[2] + " " + runs[3] +
+                                               " -o " + (dir / "hand") + " --no-plots",
+                                           dir);
+  ASSERT_EQ(by_hand.status, 0) << by_hand.err;
+  const CommandResult sweep = run_plunge("analyze " + dir.path.string() + " -o " + (dir / "sweep") + " --no-plots", dir);
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  EXPECT_NE(sweep.err.find("point v5 is failed (diverged), left out"), std::string::npos) << sweep.err;
+  for (const char* f : {"peaks.csv", "fits.csv", "summary.csv", "theory.csv"})
+    EXPECT_EQ(read_file(dir / ("sweep/" + std::string(f))), read_file(dir / ("hand/" + std::string(f)))) << f;
+}
+#endif
+
 TEST(AnalyzeCli, ReadsHdf5History) {
   // history.h5 written with the HDF5 C API (fixed- and variable-length unit strings) must read
   // back to the same doubles as the history it was made from (exact: binary doubles), and a
