@@ -705,6 +705,19 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     c.output.history_interval = o.integer("history_interval", c.output.history_interval, 1, 1L << 40);
     c.output.checkpoint_interval = o.number("checkpoint_interval", c.output.checkpoint_interval, 0, huge);
     c.output.inertial_frame = o.boolean("inertial_frame", c.output.inertial_frame);
+    c.output.snapshot_at_peak = o.string("snapshot_at_peak", "");
+    if (!c.output.snapshot_at_peak.empty()) {
+      const std::string& q = c.output.snapshot_at_peak;
+      const bool acceleration = q == "a_x" || q == "a_y" || q == "a_z";
+      if (!acceleration && q != "F_x" && q != "F_y" && q != "F_z")
+        o.fail_at(o.node("snapshot_at_peak"), "snapshot_at_peak",
+                  "= \"" + q + "\" is not one of \"a_x\", \"a_y\", \"a_z\" (the body's acceleration), \"F_x\", \"F_y\", \"F_z\" (the fluid's force on it)");
+      if (c.body.type == BodyType::none)
+        o.fail_at(o.node("snapshot_at_peak"), "snapshot_at_peak", "needs a [body]");
+      if (acceleration && c.motion.mode != MotionMode::free)
+        o.fail_at(o.node("snapshot_at_peak"), "snapshot_at_peak",
+                  "= \"" + q + "\" needs motion.mode = \"free\" (a fixed or prescribed body does not accelerate; use \"F_" + q.substr(2) + "\")");
+    }
     o.finish();
   }
   top.finish();

@@ -156,6 +156,9 @@ struct Output {
   // without snapshots (a killed run can restart: `plunge run --restart`). Also at the end.
   double checkpoint_interval = -1;
   bool inertial_frame = true;     // also write an XDMF series in inertial coordinates
+  // "": off; "a_x", "a_y", "a_z" (the body's acceleration, a free body) or "F_x", "F_y", "F_z" (the
+  // fluid's force on it): the fields at the step where its magnitude peaks, in peak_<name>/.
+  std::string snapshot_at_peak;
 };
 
 // The checkpoint interval a run uses [s] (Output::checkpoint_interval resolved; 0: end only).

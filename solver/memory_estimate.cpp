@@ -6,6 +6,7 @@
 // its normal), a node field prod (n_d + 5). Counted in doubles per padded cell, for the
 // mg_pcg solver, "line_average" gravity and "mass" transport (the defaults):
 //   FlowFields (solver/fields.cpp)                 8 cell + 3 face      = 17
+//     and its copy at the peak ([output] snapshot_at_peak)             = 17
 //   FlowSolver work (solver/flow_solver.cpp)       4 face + 3 cell      = 15   (u_n, u_iter, u_star, flux; rhs, p_corr, surface_outflow)
 //     density_old (momentum_transport = "mass")    1 cell               =  1
 //     outlet pressures held, target, delta         3 face               =  9
@@ -69,6 +70,7 @@ MemoryEstimate estimate_memory(const Case& c) {
   };
   std::vector<Part> parts;
   parts.push_back({"FlowFields", 8 * s.cell + 3 * s.face});
+  if (!c.output.snapshot_at_peak.empty()) parts.push_back({"fields at the peak", 8 * s.cell + 3 * s.face});
   double flow = 4 * s.face + 3 * s.cell + 3 * s.face + 2 * s.face;
   if (c.solver.momentum_transport == MomentumTransport::mass) flow += s.cell;
   if (c.solver.gravity_density == GravityDensity::line_average && c.fluids.gravity > 0) flow += s.cell + s.face;

@@ -313,6 +313,10 @@ void write_checkpoint(const std::string& path, const Grid& grid, const FlowField
           const double guard[5] = {double(g.high_residual), double(g.unconverged_pressure), double(g.growth),
                                    double(g.at_dt_min), g.last_acceleration};
           write_vector(run, "guard", guard, 5);
+          if (l.peak_step >= 0) {
+            const double peak[3] = {l.peak_value, l.peak_time, double(l.peak_step)};
+            write_vector(run, "peak_value_time_step", peak, 3);
+          }
           h5::write_text(run, "case_text", meta.case_text);
         }
         if (meta.has_body) write_body(file, meta.body);
@@ -384,6 +388,12 @@ CheckpointMeta read_checkpoint(const std::string& path, const Grid& grid, FlowFi
   meta.contact_time = loop[4];
   const std::vector<double> guard = read_vector(file, "run/guard", 5, path);
   meta.loop.guard = {int(guard[0]), int(guard[1]), int(guard[2]), int(guard[3]), guard[4]};
+  if (h5::exists(file, "run/peak_value_time_step")) {
+    const std::vector<double> peak = read_vector(file, "run/peak_value_time_step", 3, path);
+    meta.loop.peak_value = peak[0];
+    meta.loop.peak_time = peak[1];
+    meta.loop.peak_step = static_cast<long>(peak[2]);
+  }
   meta.case_text = h5::read_text(file, "run/case_text");
   meta.has_body = h5::exists(file, "body");
   if (meta.has_body) meta.body = read_body(file, path);

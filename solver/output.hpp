@@ -68,6 +68,9 @@ struct LoopState {
   double dt_previous = 0;  // the step before it (BDF2's second level)
   double next_snapshot = 0, next_checkpoint = 0;  // output times [s]
   GuardState guard;        // the divergence guard's streaks
+  // [output] snapshot_at_peak: the largest magnitude so far, its time and step (-1: none yet).
+  double peak_value = 0, peak_time = 0;
+  long peak_step = -1;
 };
 
 // Everything a run reads at its next step besides the flow fields, and its output's position:

@@ -225,6 +225,38 @@ BodyHistory body_history(const BodyMotion& body, const StepStats& st) {
 }
 }  // namespace
 
+std::string Simulation::peak_dir(const std::string& run_dir) const {
+  return (fs::path(run_dir) / ("peak_" + case_.output.snapshot_at_peak)).string();
+}
+
+void Simulation::track_peak(const StepStats& st) {
+  const std::string& q = case_.output.snapshot_at_peak;
+  // From the first water contact: the impact's peak, not a start-up transient in the air.
+  if (q.empty() || !body_ || std::isnan(contact_time_)) return;
+  const BodyHistory h = body_history(*body_, st);
+  const int axis = q[2] - 'x';
+  const double value = std::abs(q[0] == 'a' ? h.acceleration[axis] : h.force[axis]);
+  if (loop_.peak_step >= 0 && !(value > loop_.peak_value)) return;
+  loop_.peak_value = value;
+  loop_.peak_time = time_;
+  loop_.peak_step = step_;
+  if (!peak_fields_) peak_fields_ = std::make_unique<FlowFields>(grid_);
+  const auto from_cells = fields_.cell_fields(), to_cells = peak_fields_->cell_fields();
+  for (size_t m = 0; m < from_cells.size(); ++m) Kokkos::deep_copy(to_cells[m].view, from_cells[m].view);
+  const auto from_faces = fields_.face_fields(), to_faces = peak_fields_->face_fields();
+  for (size_t m = 0; m < from_faces.size(); ++m)
+    for (int d = 0; d < 3; ++d) Kokkos::deep_copy(to_faces[m].view[d], from_faces[m].view[d]);
+  peak_pose_ = pose_;
+}
+
+void Simulation::flush_peak(const std::string& run_dir) {
+  if (run_dir.empty() || !peak_fields_ || loop_.peak_step <= peak_written_) return;
+  const std::string dir = peak_dir(run_dir);
+  fs::remove_all(dir);
+  SnapshotWriter(dir, case_.output.inertial_frame).write(grid_, *peak_fields_, loop_.peak_time, loop_.peak_step, peak_pose_);
+  peak_written_ = loop_.peak_step;
+}
+
 HistoryRow Simulation::history_row(const StepStats& st, double dt, double volume) const {
   // Every column's name, unit and value together: the header is the first row's names
   // (docs/case_schema.md lists them). Names of the quantities plunge wrote before stay as they
@@ -357,6 +389,7 @@ CheckpointMeta Simulation::restore(const std::string& run_dir) {
   contact_time_ = m.contact_time;
   flow_->set_continuity_frame(m.continuity_frame);
   if (body_) body_->restore(m.body);
+  peak_written_ = loop_.peak_step;  // flushed with that checkpoint
   // Output keys or the end time may have changed: an output schedule that the old case set
   // goes on; one that the new case sets starts at the next multiple of its interval.
   const std::vector<std::string> all = changed_case_keys(m.case_text, case_.text, case_.source, true);
@@ -425,6 +458,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
     loop_.next_snapshot = case_.output.snapshot_interval > 0 ? case_.output.snapshot_interval : tc.end * 2;
     loop_.next_checkpoint = checkpoint_every > 0 ? checkpoint_every : tc.end * 2;
     if (write) {
+      if (!case_.output.snapshot_at_peak.empty()) fs::remove_all(peak_dir(run_dir));
       const int removed = remove_earlier_output(run_dir);
       if (removed) log << "  removed " << removed << " files of an earlier run in " << run_dir << "\n";
       history = std::make_unique<History>(run_dir);
@@ -493,6 +527,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
     if (history && step_ % case_.output.history_interval == 0) {
       history->append(history_row(st, dt, volume));
     }
+    track_peak(st);
     if (!cause.empty()) {
       // The step is finite: its fields are the last good ones, written (with a checkpoint of
       // them) before the stop.
@@ -501,7 +536,10 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
         history->write_hdf5();
       }
       if (snapshots) snapshots->write(grid_, fields_, time_, step_, pose_);
-      if (write) write_checkpoint_file(run_dir, history.get(), snapshots.get());
+      if (write) {
+        flush_peak(run_dir);
+        write_checkpoint_file(run_dir, history.get(), snapshots.get());
+      }
       std::ostringstream msg;
       msg << "run stopped at step " << step_ << ", t = " << time_ << " s (dt = " << dt << " s): " << cause
           << (write ? "; the history, the fields and a checkpoint of this step are in " + run_dir : "");
@@ -515,6 +553,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
     }
     if (write && (time_ >= loop_.next_checkpoint - t_eps || last)) {
       while (loop_.next_checkpoint <= time_ + t_eps) loop_.next_checkpoint += checkpoint_every;
+      flush_peak(run_dir);
       write_checkpoint_file(run_dir, history.get(), snapshots.get());
     }
     if (step_ == kill_after) kill_self();
@@ -541,6 +580,9 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
       << std::setprecision(3) << double(grid_.interior_cells()) * (step_ - step_at_start) / std::max(wall, 1e-9)
       << " cell updates/s\n";
   if (write) log << "  output in " << run_dir << ": fields.xmf (ParaView), history.csv, history.h5, checkpoint.h5\n";
+  if (write && loop_.peak_step >= 0)
+    log << "  peak of " << case_.output.snapshot_at_peak << ": " << loop_.peak_value << " at step " << loop_.peak_step
+        << ", t = " << loop_.peak_time << " s, its fields in " << peak_dir(run_dir) << "/fields.xmf\n";
 }
 
 }  // namespace plunge::solver

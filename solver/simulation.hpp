@@ -84,6 +84,13 @@ class Simulation {
   GuardSample guard_sample(const StepStats& st, double dt, double t_new) const;
   // One row of the time history (all its columns: name, unit, value), after step_ at time_.
   HistoryRow history_row(const StepStats& st, double dt, double volume) const;
+  // [output] snapshot_at_peak (docs/case_schema.md): keeps a copy of the fields at the largest
+  // magnitude so far from the first water contact (track_peak, after each step), and writes it to run_dir/peak_<name>/ when it
+  // is newer than the copy written (flush_peak: at each checkpoint and at the end, so a restart
+  // finds the peak so far on disk).
+  void track_peak(const StepStats& st);
+  void flush_peak(const std::string& run_dir);
+  std::string peak_dir(const std::string& run_dir) const;
 
   Case case_;
   Grid grid_;
@@ -95,6 +102,9 @@ class Simulation {
   double time_ = 0;
   long step_ = 0;
   LoopState loop_;
+  std::unique_ptr<FlowFields> peak_fields_;  // the fields at loop_.peak_step (allocated at the first peak)
+  Pose peak_pose_;
+  long peak_written_ = -1;  // the step of the peak on disk
 };
 
 }  // namespace plunge::solver
