@@ -6,7 +6,7 @@
 # in build-sanitize/ (CMake option PLUNGE_SANITIZE) and warnings as errors, one OpenMP thread per
 # test and one test per core, leaks checked; any report fails its test. Without CTEST ARGS, the
 # subset CI runs: the default suite without its two wedge validations, the free-fall restart and
-# the peak snapshot's five wedge runs (the longest tests, 60-201 s each without the sanitizers;
+# the peak snapshot's five wedge runs (the longest tests, 23-201 s each without the sanitizers;
 # the shorter runs kept take the same code paths but the peak copy's). Session 10: 151 tests in
 # 307 s on 2 cores.
 set -euo pipefail
