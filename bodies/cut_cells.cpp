@@ -100,11 +100,18 @@ void fill_apertures(const Sampler& sampler, const GridMetric& metric, const View
   }
 }
 
+// Whether every face of cell (i, j, k) is closed: fluid enclosed there cannot exchange anything
+// with the flow, and counts as solid.
+KOKKOS_INLINE_FUNCTION bool all_faces_closed(const FaceField& a, int i, int j, int k) {
+  return a.x(i, j, k) == 0 && a.x(i + 1, j, k) == 0 && a.y(i, j, k) == 0 && a.y(i, j + 1, k) == 0 &&
+         a.z(i, j, k) == 0 && a.z(i, j, k + 1) == 0;
+}
+
 template <class Sampler>
 void fill_fractions(const Sampler& sampler, const GridMetric& metric, const View3& node_phi,
                     const CellField& fluid_fraction, const FaceField& aperture, const IntView3& has_surface) {
   const Sampler f = sampler;
-  const View3 ax = aperture.x, ay = aperture.y, az = aperture.z;
+  const FaceField apertures = aperture;  // captured by value
   const IndexBox inner = interior_cells(metric);
   const int lo0 = inner.begin[0], lo1 = inner.begin[1], lo2 = inner.begin[2];
   const int hi0 = inner.end[0], hi1 = inner.end[1], hi2 = inner.end[2];
@@ -116,8 +123,7 @@ void fill_fractions(const Sampler& sampler, const GridMetric& metric, const View
         Real v = cell_fluid_fraction(f, corners, i, j, k, surface);
         // Fluid enclosed inside the cell with every face closed cannot exchange anything with the
         // flow: count it as solid (its surface encloses it, so its area vector is zero anyway).
-        if (v > 0 && ax(i, j, k) == 0 && ax(i + 1, j, k) == 0 && ay(i, j, k) == 0 && ay(i, j + 1, k) == 0 &&
-            az(i, j, k) == 0 && az(i, j, k + 1) == 0) {
+        if (v > 0 && all_faces_closed(apertures, i, j, k)) {
           v = 0;
           surface = false;
         }
@@ -185,7 +191,7 @@ double keep_parts_fractions(const Sampler& sampler, const GridMetric& metric, co
                             const CellField& fluid_fraction, const FaceField& aperture, const IntView3& has_surface) {
   const Sampler f = sampler;
   const GridMetric g = metric;
-  const View3 ax = aperture.x, ay = aperture.y, az = aperture.z;
+  const FaceField apertures = aperture;  // captured by value
   const IndexBox inner = interior_cells(metric);
   const int lo0 = inner.begin[0], lo1 = inner.begin[1], lo2 = inner.begin[2];
   const int hi0 = inner.end[0], hi1 = inner.end[1], hi2 = inner.end[2];
@@ -203,8 +209,7 @@ double keep_parts_fractions(const Sampler& sampler, const GridMetric& metric, co
           if (inside) acc += (whole - v) * g.volume(i, j, k);
         }
         bool surface = kept_cell_surface(f, parts, i, j, k, own, scratch).area > 0;
-        if (v > 0 && ax(i, j, k) == 0 && ax(i + 1, j, k) == 0 && ay(i, j, k) == 0 && ay(i, j + 1, k) == 0 &&
-            az(i, j, k) == 0 && az(i, j, k + 1) == 0) {
+        if (v > 0 && all_faces_closed(apertures, i, j, k)) {
           v = 0;
           surface = false;
         }

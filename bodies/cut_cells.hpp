@@ -253,20 +253,13 @@ KOKKOS_INLINE_FUNCTION void face_axes(int d, int& a1, int& a2) {
 
 }  // namespace cut
 
-// Fluid volume fraction of cell (i, j, k) (padded indices); has_surface: the reconstructed
-// surface crosses the cell (some tetrahedron has vertices on both sides). `corners`: phi at the
-// cell's 8 corners (bit 0: +x, bit 1: +y, bit 2: +z), for the test that skips uncut cells.
-template <class Sampler>
-KOKKOS_INLINE_FUNCTION Real cell_fluid_fraction(const Sampler& f, const Real corners[8], int i, int j, int k,
-                                                bool& has_surface) {
-  const Lattice& L = f.lattice;
-  const int s = L.s;
+// Calls visit(a, b, c, v, p) for each Kuhn tetrahedron of cell (i, j, k): (a, b, c) its sub-cell
+// (offsets along x, y, z), v its four corners (bit 0: +x, bit 1: +y, bit 2: +z, kuhn_tet), p the
+// values of phi there. The order (x outermost) fixes the order of the callers' sums.
+template <class Sampler, class Visit>
+KOKKOS_INLINE_FUNCTION void for_each_kuhn_tet(const Sampler& f, int i, int j, int k, Visit&& visit) {
+  const int s = f.lattice.s;
   const int base[3] = {s * i, s * j, s * k};
-  const Real w0 = L.g.width[0](i), w1 = L.g.width[1](j), w2 = L.g.width[2](k);
-  has_surface = false;
-  bool fluid_side = false;
-  if (cut::uniform(corners, 8, kmath::sqrt(w0 * w0 + w1 * w1 + w2 * w2), fluid_side)) return fluid_side ? 1 : 0;
-  Real sum = 0;
   for (int a = 0; a < s; ++a)
     for (int b = 0; b < s; ++b)
       for (int c = 0; c < s; ++c) {
@@ -276,12 +269,29 @@ KOKKOS_INLINE_FUNCTION Real cell_fluid_fraction(const Sampler& f, const Real cor
           int v[4];
           cut::kuhn_tet(t, v);
           const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
-          const Real frac = cut::tet_fluid_fraction(p);
-          sum += frac;
-          const int nf = int(cut::fluid(p[0])) + int(cut::fluid(p[1])) + int(cut::fluid(p[2])) + int(cut::fluid(p[3]));
-          if (nf > 0 && nf < 4) has_surface = true;
+          visit(a, b, c, v, p);
         }
       }
+}
+
+// Fluid volume fraction of cell (i, j, k) (padded indices); has_surface: the reconstructed
+// surface crosses the cell (some tetrahedron has vertices on both sides). `corners`: phi at the
+// cell's 8 corners (bit 0: +x, bit 1: +y, bit 2: +z), for the test that skips uncut cells.
+template <class Sampler>
+KOKKOS_INLINE_FUNCTION Real cell_fluid_fraction(const Sampler& f, const Real corners[8], int i, int j, int k,
+                                                bool& has_surface) {
+  const Lattice& L = f.lattice;
+  const int s = L.s;
+  const Real w0 = L.g.width[0](i), w1 = L.g.width[1](j), w2 = L.g.width[2](k);
+  has_surface = false;
+  bool fluid_side = false;
+  if (cut::uniform(corners, 8, kmath::sqrt(w0 * w0 + w1 * w1 + w2 * w2), fluid_side)) return fluid_side ? 1 : 0;
+  Real sum = 0;
+  for_each_kuhn_tet(f, i, j, k, [&](int, int, int, const int*, const Real* p) {
+    sum += cut::tet_fluid_fraction(p);
+    const int nf = int(cut::fluid(p[0])) + int(cut::fluid(p[1])) + int(cut::fluid(p[2])) + int(cut::fluid(p[3]));
+    if (nf > 0 && nf < 4) has_surface = true;
+  });
   // All Kuhn tetrahedra of a sub-cell, and all sub-cells of a cell, have equal volumes.
   return sum / (6 * s * s * s);
 }
@@ -406,30 +416,18 @@ KOKKOS_INLINE_FUNCTION void add_cell_polygons(const Sampler& f, int i, int j, in
   const Lattice& L = f.lattice;
   const int s = L.s;
   const int base[3] = {s * i, s * j, s * k};
-  for (int a = 0; a < s; ++a)
-    for (int b = 0; b < s; ++b)
-      for (int c = 0; c < s; ++c) {
-        Real phi[8], x[8][3];
-        for (int m = 0; m < 8; ++m) {
-          const int l[3] = {base[0] + a + (m & 1), base[1] + b + ((m >> 1) & 1), base[2] + c + (m >> 2)};
-          phi[m] = f(l[0], l[1], l[2]);
-          for (int e = 0; e < 3; ++e) x[m][e] = L.coord(e, l[e]);
-        }
-        for (int t = 0; t < 6; ++t) {
-          int v[4];
-          cut::kuhn_tet(t, v);
-          const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
-          if (keep) {
-            const int q = cut::a_fluid_vertex(p, 4);
-            if (q < 0 || !keep->kept_vertex(a + (v[q] & 1), b + ((v[q] >> 1) & 1), c + (v[q] >> 2))) continue;
-          }
-          const Real xt[4][3] = {{x[v[0]][0], x[v[0]][1], x[v[0]][2]},
-                                 {x[v[1]][0], x[v[1]][1], x[v[1]][2]},
-                                 {x[v[2]][0], x[v[2]][1], x[v[2]][2]},
-                                 {x[v[3]][0], x[v[3]][1], x[v[3]][2]}};
-          cut::add_tet_cut(xt, p, out.area_vector, out.area, moment);
-        }
-      }
+  for_each_kuhn_tet(f, i, j, k, [&](int a, int b, int c, const int* v, const Real* p) {
+    if (keep) {
+      const int q = cut::a_fluid_vertex(p, 4);
+      if (q < 0 || !keep->kept_vertex(a + (v[q] & 1), b + ((v[q] >> 1) & 1), c + (v[q] >> 2))) return;
+    }
+    Real xt[4][3];
+    for (int n = 0; n < 4; ++n) {
+      const int l[3] = {base[0] + a + (v[n] & 1), base[1] + b + ((v[n] >> 1) & 1), base[2] + c + (v[n] >> 2)};
+      for (int e = 0; e < 3; ++e) xt[n][e] = L.coord(e, l[e]);
+    }
+    cut::add_tet_cut(xt, p, out.area_vector, out.area, moment);
+  });
 }
 
 // The centroid from the moment, the cell's centre where there is no surface.
@@ -481,32 +479,22 @@ KOKKOS_INLINE_FUNCTION void label_fluid_parts(const Sampler& f, int i, int j, in
   Real volume[kMaxFluidParts];
   int parts = 0;
   bool overflow = false;
-  for (int c = 0; c < s; ++c)
-    for (int b = 0; b < s; ++b)
-      for (int a = 0; a < s; ++a) {
-        Real phi[8];
-        for (int m = 0; m < 8; ++m) phi[m] = f(base[0] + a + (m & 1), base[1] + b + ((m >> 1) & 1), base[2] + c + (m >> 2));
-        for (int t = 0; t < 6; ++t) {
-          int v[4];
-          cut::kuhn_tet(t, v);
-          const Real p[4] = {phi[v[0]], phi[v[1]], phi[v[2]], phi[v[3]]};
-          const int q = cut::a_fluid_vertex(p, 4);
-          if (q < 0) continue;
-          const int corner = v[q];
-          const int r = out.root(out.vertex(a + (corner & 1), b + ((corner >> 1) & 1), c + (corner >> 2)));
-          int slot = 0;
-          while (slot < parts && roots[slot] != r) ++slot;
-          if (slot == parts) {
-            if (parts == kMaxFluidParts) {
-              overflow = true;
-              continue;
-            }
-            roots[parts] = r;
-            volume[parts++] = 0;
-          }
-          volume[slot] += cut::tet_fluid_fraction(p);
-        }
+  for_each_kuhn_tet(f, i, j, k, [&](int a, int b, int c, const int* v, const Real* p) {
+    const int q = cut::a_fluid_vertex(p, 4);
+    if (q < 0) return;
+    const int r = out.root(out.vertex(a + (v[q] & 1), b + ((v[q] >> 1) & 1), c + (v[q] >> 2)));
+    int slot = 0;
+    while (slot < parts && roots[slot] != r) ++slot;
+    if (slot == parts) {
+      if (parts == kMaxFluidParts) {
+        overflow = true;
+        return;
       }
+      roots[parts] = r;
+      volume[parts++] = 0;
+    }
+    volume[slot] += cut::tet_fluid_fraction(p);
+  });
   out.parts = overflow ? 1 : parts;
   out.kept = -1;
   Real best = -1;

@@ -1,8 +1,10 @@
 // Text from a user's file, made safe to print in an error message: a message that echoes a
 // case's run name or a word of an STL file must not write raw control bytes (a newline, a NUL,
-// an escape sequence) or a binary file's bytes to the terminal. Host-only, header-only.
+// an escape sequence) or a binary file's bytes to the terminal. And a duration as hh:mm:ss for
+// progress lines. Host-only, header-only.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <string>
@@ -34,6 +36,15 @@ inline std::string printable(const std::string& s, std::size_t max_chars = 40) {
   }
   if (n < s.size()) out += "... (" + std::to_string(s.size()) + " bytes)";
   return out;
+}
+
+// A duration as hh:mm:ss (the run's and the sweep's ETA), "--:--:--" when unknown or negative.
+inline std::string hms(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
+  const long s = static_cast<long>(seconds + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
 }
 
 }  // namespace plunge

@@ -1,5 +1,7 @@
 #include "solver/simulation.hpp"
 
+#include "solver/printable.hpp"
+
 #include "kernels/initial_fields.hpp"
 #include "kernels/projection.hpp"
 #include "kernels/vof.hpp"
@@ -157,14 +159,6 @@ double Simulation::next_dt(double dt) const {
 }
 
 namespace {
-std::string hms(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
-  const long s = static_cast<long>(seconds + 0.5);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  return buf;
-}
-
 // The first field with a non-finite value, or an empty string.
 std::string non_finite_field(const Grid& grid, const FlowFields& f) {
   const IndexBox cells = grid.range(Range::interior);

@@ -2,6 +2,7 @@
 #include "solver/sweep.hpp"
 
 #include "solver/case.hpp"
+#include "solver/printable.hpp"
 #include "solver/toml_tree.hpp"
 
 #include <signal.h>
@@ -396,13 +397,6 @@ std::string sweep_difference(const SweepManifest& old, const std::string& case_t
 }
 
 namespace {
-
-std::string hms(double seconds) {
-  const long s = std::lround(std::max(0.0, seconds));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  return buf;
-}
 
 // The last progress line of a point's log ("step N t T s ... ETA hh:mm:ss"), shortened, and its ETA.
 std::string last_progress(const fs::path& log, double& eta) {

@@ -3,6 +3,7 @@
 // end, and the same after a kill and a restart on either side of the peak. And its checks.
 #include "solver/case.hpp"
 #include "solver/hdf5_file.hpp"
+#include "tests/unit/cli_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,18 +20,13 @@
 
 namespace fs = std::filesystem;
 using namespace plunge::solver;
+using plunge::testing::read_text;
+using plunge::testing::Scratch;
 
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 int run(const std::string& args, const fs::path& log, const std::string& env = "") {
-  const std::string cmd = env + " OMP_NUM_THREADS=2 '" + PLUNGE_EXECUTABLE + "' " + args + " > '" + log.string() + "' 2>&1";
-  const int s = std::system(cmd.c_str());
-  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return plunge::testing::run_plunge(args, log, env + " OMP_NUM_THREADS=2").status;
 }
 
 // cases/wedge_drop_half.toml on 2 mm cells to 1.8 ms (about 180 steps), a checkpoint every 0.5 ms,
@@ -70,20 +66,11 @@ long peak_snapshot(const fs::path& dir, std::vector<double>& alpha) {
   return static_cast<long>(h5::read_attribute(f, "step").at(0));
 }
 
-struct Scratch {
-  fs::path path;
-  explicit Scratch(const std::string& name)
-      : path(fs::temp_directory_path() / ("plunge_peak_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~Scratch() { fs::remove_all(path); }
-};
 
 }  // namespace
 
 TEST(PeakSnapshot, FieldsAtTheLargestAccelerationAfterContactSurviveAKill) {
-  Scratch dir("run");
+  Scratch dir("peak_run");
   const fs::path case_file = dir.path / "peak.toml";
   std::ofstream(case_file) << peak_case();
   const fs::path ref = dir.path / "ref";

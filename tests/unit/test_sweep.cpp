@@ -5,6 +5,7 @@
 #include "solver/case.hpp"
 #include "solver/sweep.hpp"
 #include "solver/toml_tree.hpp"
+#include "tests/unit/cli_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,24 +21,12 @@
 
 namespace fs = std::filesystem;
 using namespace plunge::solver;
+using plunge::testing::read_text;
+using plunge::testing::run_plunge;
+using plunge::testing::Scratch;
+using Result = plunge::testing::CliResult;
 
 namespace {
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-struct Result {
-  int status = -1;  // the shell's: 128 + 9 for a SIGKILL
-  std::string output;
-};
-
-Result run_plunge(const std::string& args, const fs::path& log, const std::string& env = "") {
-  const std::string cmd = env + " '" + PLUNGE_EXECUTABLE + "' " + args + " > '" + log.string() + "' 2>&1";
-  const int s = std::system(cmd.c_str());
-  return {WIFEXITED(s) ? WEXITSTATUS(s) : -1, read_text(log)};
-}
 
 // The history without its wall-time columns (which differ between any two runs).
 std::string history_without_wall_time(const fs::path& csv) {
@@ -89,15 +78,6 @@ snapshot_interval = 0.01
 checkpoint_interval = 0.005
 )";
 
-struct Scratch {
-  fs::path path;
-  explicit Scratch(const std::string& name)
-      : path(fs::temp_directory_path() / ("plunge_sweep_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~Scratch() { fs::remove_all(path); }
-};
 
 }  // namespace
 
@@ -152,7 +132,7 @@ TEST(Sweep, AKilledSweepResumesWithoutRerunningFinishedPoints) {
   // A 2 x 2 sweep killed inside its third point (after that point's step 15, past its first
   // checkpoint), then run again: the finished points are not rerun, the third restarts from its
   // checkpoint, and every point's history equals an uninterrupted sweep's.
-  Scratch dir("resume");
+  Scratch dir("sweep_resume");
   const fs::path case_file = dir.path / "tiny.toml";
   std::ofstream(case_file) << tiny_case;
   const std::string vary = " --vary grid.x.cells=16,20 --vary fluids.gravity=9.81,5";
@@ -187,7 +167,7 @@ TEST(Sweep, AKilledSweepResumesWithoutRerunningFinishedPoints) {
 }
 
 TEST(Sweep, AChangedSweepIsRefusedAndAFailingPointDoesNotStopTheOthers) {
-  Scratch dir("refuse");
+  Scratch dir("sweep_refuse");
   const fs::path case_file = dir.path / "tiny.toml";
   std::ofstream(case_file) << tiny_case;
   const fs::path out = dir.path / "sweep";
@@ -231,7 +211,7 @@ TEST(CaseFile, MotionV0IsTheDownwardSpeedAtFirstContact) {
   ASSERT_NE(text.find(velocity), std::string::npos);
   text.replace(text.find(velocity), velocity.size(), "v0 = 5.5");
   text.replace(text.find("end = 0.0031"), 12, "end = 2e-6");
-  Scratch dir("v0");
+  Scratch dir("sweep_v0");
   std::ofstream(dir.path / "v0.toml") << text;
   const Result r = run_plunge("run " + (dir.path / "v0.toml").string() + " -o " + (dir.path / "run").string(),
                           dir.path / "run.log", "OMP_NUM_THREADS=1");
