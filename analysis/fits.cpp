@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -93,6 +94,8 @@ SeriesFits fit_series(const std::vector<RunPeak>& runs, double rho) {
     ax[i] = r.a_xmax;
     if (!std::isfinite(r.a_xmax)) has_ax = false;
   }
+  // A heave-only body has ax = 0 throughout: nothing to fit.
+  if (std::all_of(ax.begin(), ax.end(), [](double a) { return a == 0.0; })) has_ax = false;
   SeriesFits f;
   f.rho = rho;
   f.az_vs_v0sq = fit_linear(v0sq, az, "a_zmax vs v0^2");

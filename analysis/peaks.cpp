@@ -97,6 +97,14 @@ Contact find_contact(const RunHistory& h, std::vector<std::string>* warnings) {
   return c;
 }
 
+double smoothed_maximum(const std::vector<double>& t, const std::vector<double>& f, const LowessOptions& smoothing) {
+  const std::vector<double> fs = lowess(t, f, smoothing);
+  const std::size_t k = static_cast<std::size_t>(std::max_element(fs.begin(), fs.end()) - fs.begin());
+  double t_peak = 0.0, f_peak = 0.0;
+  refine_maximum(t, fs, k, t_peak, f_peak);
+  return f_peak;
+}
+
 PeakResult extract_peaks(const RunHistory& h, const PeakOptions& options) {
   PeakResult r;
   r.source = h.source;

@@ -78,6 +78,10 @@ struct PeakResult {
 Contact find_contact(const RunHistory& h, std::vector<std::string>* warnings = nullptr);
 PeakResult extract_peaks(const RunHistory& h, const PeakOptions& options = {});
 
+// The largest value of LOWESS(t, f), refined by the parabola through it and its neighbours, as
+// extract_peaks reads a smoothed peak.
+double smoothed_maximum(const std::vector<double>& t, const std::vector<double>& f, const LowessOptions& smoothing);
+
 // Linear interpolation of column v at time t (t inside [t.front(), t.back()]).
 double interpolate_at(const std::vector<double>& t, const std::vector<double>& v, double at);
 

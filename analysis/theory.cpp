@@ -152,6 +152,74 @@ double time_at_peak_asymmetric(double beta_bar, double gamma_bar, double mass, d
   return time_at_peak(beta_bar, gamma_bar, mass, v0, rho);  // eq (17d)
 }
 
+namespace {
+// The free fall of momentum theory with gravity from first contact (theory.hpp).
+struct GravityFall {
+  double mass, v0, gravity, k;
+  GravityFall(double beta, double gamma, double m, double v, double g, double rho)
+      : mass(m), v0(v), gravity(g), k(pi * rho * gamma * gamma / (2.0 * std::tan(beta) * std::tan(beta))) {}
+  double speed(double t, double h) const { return mass * (v0 + gravity * t) / (mass + k * h * h); }
+  // -v' from v = N/D: N' = M g, D' = 2 K h v.
+  double deceleration(double t, double h) const {
+    const double d = mass + k * h * h, v = mass * (v0 + gravity * t) / d;
+    return -(mass * gravity - v * 2.0 * k * h * v) / d;
+  }
+  double rk4(double t, double h, double dt) const {
+    const double k1 = speed(t, h), k2 = speed(t + dt / 2, h + dt / 2 * k1), k3 = speed(t + dt / 2, h + dt / 2 * k2),
+                 k4 = speed(t + dt, h + dt * k3);
+    return h + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+};
+}  // namespace
+
+GravityPeak momentum_theory_with_gravity(double beta, double gamma, double mass, double v0, double gravity,
+                                         double rho) {
+  const GravityFall fall(beta, gamma, mass, v0, gravity, rho);
+  // 4000 steps to the peak without gravity: RK4's error is far below the parabola's.
+  const double dt = time_at_peak(beta, gamma, mass, v0, rho) / 4000.0;
+  double t = 0.0, h = 0.0, h_prev = 0.0;
+  double a_prev2 = fall.deceleration(0, 0), a_prev = a_prev2;
+  for (long n = 0; n < 1000000; ++n) {
+    const double h_new = fall.rk4(t, h, dt), t_new = t + dt;
+    const double a = fall.deceleration(t_new, h_new);
+    if (n >= 1 && a < a_prev) {
+      // The vertex of the parabola through the last three samples (at t - dt, t, t + dt).
+      const double denom = a_prev2 - 2 * a_prev + a;
+      const double s = denom != 0 ? 0.5 * (a_prev2 - a) / denom : 0.0;  // in steps from t
+      GravityPeak p;
+      p.t_star = t + s * dt;
+      p.a_zmax = a_prev - 0.25 * (a_prev2 - a) * s;
+      p.z_star = s >= 0 ? h + s * (h_new - h) : h + s * (h - h_prev);
+      p.vz_star = fall.speed(p.t_star, p.z_star);
+      p.kappa = p.vz_star / v0;
+      return p;
+    }
+    a_prev2 = a_prev;
+    a_prev = a;
+    h_prev = h;
+    h = h_new;
+    t = t_new;
+  }
+  throw std::runtime_error("momentum_theory_with_gravity: no peak of the deceleration within 250 times eq (1d)'s t*");
+}
+
+std::vector<double> momentum_theory_deceleration(double beta, double gamma, double mass, double v0, double gravity,
+                                                 const std::vector<double>& times, double rho) {
+  const GravityFall fall(beta, gamma, mass, v0, gravity, rho);
+  const double dt_max = time_at_peak(beta, gamma, mass, v0, rho) / 4000.0;
+  std::vector<double> out;
+  out.reserve(times.size());
+  double t = 0.0, h = 0.0;
+  for (double target : times) {
+    if (!(target >= t)) throw std::invalid_argument("momentum_theory_deceleration: times must be >= 0 and ascending");
+    const long n = static_cast<long>(std::ceil((target - t) / dt_max));
+    for (long i = 0; i < n; ++i) h = fall.rk4(t + (target - t) * i / n, h, (target - t) / n);
+    t = target;
+    out.push_back(fall.deceleration(t, h));
+  }
+  return out;
+}
+
 void require_wedge_input(const TheoryInput& in) {
   if (in.asymmetric) {
     require_deadrise(in.deadrise_left_deg, "--deadrise-left");

@@ -34,6 +34,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace plunge::analysis {
 
@@ -107,6 +108,25 @@ double penetration_at_peak_asymmetric(double beta_bar, double gamma_bar, double 
                                       double rho = default_water_density); // eq (17b)
 double time_at_peak_asymmetric(double beta_bar, double gamma_bar, double mass, double v0,
                                double rho = default_water_density);        // eq (17d)
+
+// Momentum theory with gravity, the peak of a free fall from first contact: the vertical
+// momentum of body and added mass grows by the body's weight,
+//   (M + K h^2) v = M v0 + M g t,   h' = v,   K = pi rho gamma^2 / (2 tan^2 beta),
+// integrated by RK4 (h = 0 at t = 0) until the deceleration a = -v' has peaked. Without gravity
+// this is eq (1); with it the body is still accelerated by g, so the peak comes later, deeper and
+// at a larger kappa (0.8385 at v0 = 2 m/s for the 20-degree wedge of 4.6842 kg/m, 0.8333 without).
+struct GravityPeak {
+  double a_zmax = 0.0;   // [m/s^2]
+  double t_star = 0.0;   // from contact [s]
+  double z_star = 0.0;   // penetration [m]
+  double vz_star = 0.0;  // [m/s]
+  double kappa = 0.0;    // vz_star / v0
+};
+GravityPeak momentum_theory_with_gravity(double beta, double gamma, double mass, double v0, double gravity,
+                                         double rho = default_water_density);
+// The same fall's deceleration -v' at the given times from contact (ascending, >= 0) [m/s^2].
+std::vector<double> momentum_theory_deceleration(double beta, double gamma, double mass, double v0, double gravity,
+                                                 const std::vector<double>& times, double rho = default_water_density);
 
 // Everything `plunge theory` prints, for one set of inputs.
 struct TheoryInput {

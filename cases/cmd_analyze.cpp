@@ -3,32 +3,91 @@
 #include "cases/commands.hpp"
 
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
+#include <optional>
+#include <sstream>
 #include <memory>
 
 #include "analysis/report.hpp"
+#include "solver/case.hpp"
 #include "solver/sweep.hpp"
 
 namespace plunge::cli {
 
 namespace {
-// A sweep's folder (it holds sweep.toml, docs/sweeps.md) stands for its finished points, in the
-// sweep's order; a point not finished is left out with a line on `err`.
-std::vector<std::string> expand_sweeps(const std::vector<std::string>& runs, std::ostream& err) {
-  namespace fs = std::filesystem;
-  std::vector<std::string> out;
+namespace fs = std::filesystem;
+
+// A run's folder: the run's own, or the folder of a history file given by path.
+fs::path run_folder(const std::string& run) { return fs::is_directory(run) ? fs::path(run) : fs::path(run).parent_path(); }
+
+// The wedge of RUN/case.toml (`plunge run` writes it), for the theory beside the run: a 2D wedge
+// or asymmetric wedge at zero pitch, moving vertically. A wedge on an x_lo symmetry plane through
+// its keel is half of a wedge of twice its mass (cases/wedge_drop_half.toml). Anything else, or
+// no case.toml, gives no theory.
+std::optional<analysis::WedgeSetup> wedge_of(const std::string& run) {
+  const fs::path file = run_folder(run) / "case.toml";
+  if (!fs::exists(file)) return std::nullopt;
+  const solver::Case c = solver::load_case(file.string());
+  const solver::Body& b = c.body;
+  if (c.axis[1].cells != 1 || b.pitch_deg != 0 || c.motion.mode == solver::MotionMode::fixed) return std::nullopt;
+  analysis::WedgeSetup w;
+  if (b.type == solver::BodyType::wedge) {
+    w.beta_left = w.beta_right = analysis::deg_to_rad(b.deadrise_deg);
+  } else if (b.type == solver::BodyType::asymmetric_wedge) {
+    w.beta_left = analysis::deg_to_rad(b.beta_left_deg);
+    w.beta_right = analysis::deg_to_rad(b.beta_right_deg);
+  } else {
+    return std::nullopt;
+  }
+  const bool half = c.boundaries.side[0] == solver::BoundaryKind::symmetry && b.position[0] == c.axis[0].lo;
+  w.mass = half ? 2 * b.mass : b.mass;
+  w.gravity = c.fluids.gravity;
+  return w;
+}
+
+// The runs to analyze with their groups. A sweep's folder (it holds sweep.toml, docs/sweeps.md)
+// stands for its finished points, in the sweep's order, grouped by the values of the keys varied
+// besides the speed (motion.v0, motion.velocity); a point not finished is left out with a line on
+// `err`. A run given by hand is grouped by its wedge (angles and mass), when its case says.
+struct Expanded {
+  std::vector<std::string> runs;
+  std::vector<analysis::RunSetup> setups;
+};
+Expanded expand_runs(const std::vector<std::string>& runs, std::ostream& err) {
+  Expanded out;
   for (const std::string& r : runs) {
     const fs::path manifest = fs::path(r) / "sweep.toml";
     if (!fs::is_directory(r) || !fs::exists(manifest)) {
-      out.push_back(r);
+      analysis::RunSetup s;
+      s.wedge = wedge_of(r);
+      if (s.wedge) {
+        std::ostringstream label;
+        label << std::setprecision(4) << analysis::rad_to_deg(s.wedge->beta_left);
+        if (s.wedge->beta_right != s.wedge->beta_left) label << "/" << analysis::rad_to_deg(s.wedge->beta_right);
+        label << " deg, " << s.wedge->mass << " kg/m";
+        s.group = label.str();
+      }
+      out.runs.push_back(r);
+      out.setups.push_back(s);
       continue;
     }
-    for (const solver::SweepPoint& p : solver::read_manifest(manifest.string()).points) {
-      if (p.state == solver::PointState::done)
-        out.push_back((fs::path(r) / p.name).string());
-      else
+    const solver::SweepManifest m = solver::read_manifest(manifest.string());
+    for (const solver::SweepPoint& p : m.points) {
+      if (p.state != solver::PointState::done) {
         err << "plunge analyze: " << r << ": point " << p.name << " is " << solver::to_string(p.state)
             << (p.message.empty() ? "" : " (" + p.message + ")") << ", left out\n";
+        continue;
+      }
+      analysis::RunSetup s;
+      for (std::size_t a = 0; a < m.axes.size() && a < p.values.size(); ++a) {
+        const std::string& key = m.axes[a].key;
+        if (key == "motion.v0" || key == "motion.velocity") continue;
+        s.group += (s.group.empty() ? "" : ",") + key.substr(key.rfind('.') + 1) + "=" + p.values[a];
+      }
+      out.runs.push_back((fs::path(r) / p.name).string());
+      s.wedge = wedge_of(out.runs.back());
+      out.setups.push_back(s);
     }
   }
   return out;
@@ -62,7 +121,9 @@ void register_analyze(CLI::App& app) {
   sub->callback([opt, delta, no_plots]() {
     opt->peaks.smoothing.delta = *delta;
     opt->plots = !*no_plots;
-    opt->runs = expand_sweeps(opt->runs, std::cerr);
+    Expanded e = expand_runs(opt->runs, std::cerr);
+    opt->runs = std::move(e.runs);
+    opt->setups = std::move(e.setups);
     analysis::run_analyze(*opt, std::cout, std::cerr);
   });
 }

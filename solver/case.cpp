@@ -36,6 +36,7 @@ const char* to_string(BodyType t) {
   }
   return "?";
 }
+const char* to_string(TurbulenceModel) { return "laminar"; }
 const char* to_string(HricVariant v) { return v == HricVariant::standard ? "standard" : "modified"; }
 const char* to_string(VofMode m) { return m == VofMode::transport ? "transport" : "undisturbed"; }
 const char* to_string(VofScheme s) { return s == VofScheme::hric ? "hric" : "plic"; }
@@ -668,6 +669,18 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     if (tc.adaptive && (tc.dt < tc.dt_min || tc.dt > tc.dt_max))
       t.fail_at(t.node("dt"), "dt", "= " + fmt(tc.dt) + " is outside [dt_min, dt_max]");
     if (tc.dt > tc.end) t.fail_at(t.node("dt"), "dt", "= " + fmt(tc.dt) + " exceeds end = " + fmt(tc.end));
+    if (t.node("end_at_depth")) {
+      tc.end_at_depth = t.number("end_at_depth", 0, 0, huge, true);
+      if (c.body.type == BodyType::none)
+        t.fail_at(t.node("end_at_depth"), "end_at_depth", "needs a [body] (it is the depth of the body's lowest point)");
+      if (!c.water.level)
+        t.fail_at(t.node("end_at_depth"), "end_at_depth", "needs [water] level (the depth is measured from it)");
+    }
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("turbulence");
+    c.turbulence.model = t.choice("model", c.turbulence.model, std::array<TurbulenceModel, 1>{TurbulenceModel::laminar});
     t.finish();
   }
   {

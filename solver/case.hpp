@@ -99,6 +99,17 @@ struct TimeControl {
   double max_interface_courant = 0.3;  // VOF sub-cycling bound (docs/hric.md: 0.3 keeps HRIC sharp)
   double dt_min = 1e-8, dt_max = 1e-2;  // s
   long max_steps = 0;                  // 0: no cap
+  // The run also ends once the body's lowest point is this far below [water] level [m]: a drop
+  // swept over its speed then stops at the same penetration whatever the speed (docs/case_schema.md).
+  std::optional<double> end_at_depth;
+};
+
+// The turbulence model. Laminar only for now: the paper's standard k-omega is planned; a case
+// that pins "laminar" keeps its results when k-omega becomes available.
+enum class TurbulenceModel { laminar };
+const char* to_string(TurbulenceModel m);
+struct Turbulence {
+  TurbulenceModel model = TurbulenceModel::laminar;
 };
 
 enum class PressureSolverKind { jacobi_pcg, mg_pcg };
@@ -176,6 +187,7 @@ struct Case {
   Body body;
   Motion motion;
   TimeControl time;
+  Turbulence turbulence;
   SolverControl solver;
   Output output;
 };

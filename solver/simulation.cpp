@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -420,6 +421,14 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
   if (write) {
     fs::create_directories(run_dir);
     lock = std::make_unique<RunLock>(run_dir);
+    // The case beside its results: `plunge analyze` reads the body's geometry and mass from it.
+    const fs::path copy = fs::path(run_dir) / "case.toml", tmp = fs::path(run_dir) / "case.toml.tmp";
+    {
+      std::ofstream out(tmp);
+      out << case_.text;
+      if (!out) throw std::runtime_error(tmp.string() + ": cannot write the case's copy");
+    }
+    fs::rename(tmp, copy);
   }
   const double volume0 = water_volume();
 
@@ -472,7 +481,9 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
   const long step_at_start = step_;
   StepStats st;
   const double t_eps = 1e-12 * tc.end;
-  while (time_ < tc.end - t_eps && (tc.max_steps == 0 || step_ < tc.max_steps)) {
+  // [time] end_at_depth: the body's lowest point that far below the water ends the run.
+  const auto deep_enough = [&] { return tc.end_at_depth && body_ && body_->lowest_point_height() <= -*tc.end_at_depth; };
+  while (time_ < tc.end - t_eps && (tc.max_steps == 0 || step_ < tc.max_steps) && !deep_enough()) {
     if (step_ > 0) dt = next_dt(dt);
     dt = std::min(dt, tc.end - time_);
     const auto step_start = std::chrono::steady_clock::now();
@@ -539,7 +550,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
           << (write ? "; the history, the fields and a checkpoint of this step are in " + run_dir : "");
       throw DivergenceError(msg.str());
     }
-    const bool last = !(time_ < tc.end - t_eps) || (tc.max_steps > 0 && step_ >= tc.max_steps);
+    const bool last = !(time_ < tc.end - t_eps) || (tc.max_steps > 0 && step_ >= tc.max_steps) || deep_enough();
     if (snapshots && (time_ >= loop_.next_snapshot - t_eps || last)) {
       snapshots->write(grid_, fields_, time_, step_, pose_);
       history->write_hdf5();
@@ -570,6 +581,9 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (history) history->write_hdf5();
+  if (deep_enough())
+    log << "  the body's lowest point is " << -body_->lowest_point_height() << " m below the water: end_at_depth = "
+        << *tc.end_at_depth << " m reached\n";
   log << "  done: " << step_ << " steps to t = " << time_ << " s in " << std::setprecision(3) << wall << " s wall, "
       << std::setprecision(3) << double(grid_.interior_cells()) * (step_ - step_at_start) / std::max(wall, 1e-9)
       << " cell updates/s\n";

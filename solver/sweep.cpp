@@ -377,6 +377,17 @@ SweepManifest read_manifest(const std::string& path) {
       if (const TomlNode* w = p.get("wall_seconds")) pt.wall_seconds = w->number;
       m.points.push_back(pt);
     }
+  // The points are the product of the axes, the first slowest (sweep_points): their values.
+  std::size_t product = m.axes.empty() ? 0 : 1;
+  for (const SweepAxis& a : m.axes) product *= a.values.size();
+  if (product == m.points.size())
+    for (std::size_t k = 0; k < m.points.size(); ++k) {
+      std::size_t stride = product;
+      for (const SweepAxis& a : m.axes) {
+        stride /= a.values.size();
+        m.points[k].values.push_back(a.values[(k / stride) % a.values.size()]);
+      }
+    }
   return m;
 }
 

@@ -139,14 +139,14 @@ TEST(AnalyzeCli, RecoversShapeFactorOfSyntheticRuns) {
   const double s_t = shape_factor_table2(deg_to_rad(w.beta_deg), w.gamma, w.mass);
   const AnalyzeReport raw = analyze_runs(o);
   ASSERT_EQ(raw.peaks.size(), 4u);
-  EXPECT_NEAR(raw.fits.shape_factor_st / s_t, 1.0, 1e-3);
-  EXPECT_NEAR(raw.fits.az_vs_v0sq.intercept / raw.peaks.back().raw.a_zmax, 0.0, 1e-3);
-  EXPECT_LT(raw.fits.rmse_z_star, 1e-4);
-  EXPECT_LT(raw.fits.rmse_kappa, 1e-3);
-  EXPECT_GT(raw.fits.az_vs_v0sq.r2, 0.9999);
+  EXPECT_NEAR(raw.groups.at(0).fits.shape_factor_st / s_t, 1.0, 1e-3);
+  EXPECT_NEAR(raw.groups.at(0).fits.az_vs_v0sq.intercept / raw.peaks.back().raw.a_zmax, 0.0, 1e-3);
+  EXPECT_LT(raw.groups.at(0).fits.rmse_z_star, 1e-4);
+  EXPECT_LT(raw.groups.at(0).fits.rmse_kappa, 1e-3);
+  EXPECT_GT(raw.groups.at(0).fits.az_vs_v0sq.r2, 0.9999);
   o.fit_raw_peaks = false;
   const AnalyzeReport smooth = analyze_runs(o);
-  EXPECT_NEAR(smooth.fits.shape_factor_st / s_t, 1.0, 0.02);
+  EXPECT_NEAR(smooth.groups.at(0).fits.shape_factor_st / s_t, 1.0, 0.02);
   const std::string table = format_report(smooth);
   EXPECT_NE(table.find("S_T = "), std::string::npos) << table;
   EXPECT_NE(table.find("v4"), std::string::npos) << table;
@@ -162,13 +162,13 @@ TEST(AnalyzeCli, WritesCsvAndPngFiles) {
   run_analyze(o, out, err);
   const std::string peaks = read_file(o.out_dir + "/peaks.csv");
   EXPECT_EQ(std::count(peaks.begin(), peaks.end(), '\n'), 5) << peaks;
-  EXPECT_EQ(peaks.rfind("run,source,t_contact[s],v_z0[m/s],raw_a_zmax[m/s2]", 0), 0u) << peaks;
+  EXPECT_EQ(peaks.rfind("run,group,source,t_contact[s],v_z0[m/s],raw_a_zmax[m/s2]", 0), 0u) << peaks;
   for (const char* f : {"fits.csv", "summary.csv", "theory.csv"}) {
     EXPECT_TRUE(fs::exists(o.out_dir + "/" + f)) << f;
   }
   EXPECT_NE(read_file(o.out_dir + "/summary.csv").find("shape_factor_ST,"), std::string::npos);
-  for (const char* png : {"az_history.png", "azmax_vs_v0sq.png", "tstar_vs_inv_v0.png",
-                          "zstar_vs_v0.png", "vzstar_vs_v0.png", "kappa_vs_v0.png"}) {
+  for (const char* png : {"fig3a_az_history.png", "fig3b_azmax_vs_v0sq.png", "fig4a_tstar_vs_inv_v0.png",
+                          "fig4b_zstar_vs_v0.png", "fig4c_vzstar_vs_v0.png", "fig4d_kappa_vs_v0.png"}) {
     const std::string bytes = read_file(o.out_dir + "/" + png);
     ASSERT_GT(bytes.size(), 1000u) << png;
     EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << png;
@@ -374,4 +374,102 @@ TEST(AnalyzeCli, CommandsRejectBadInputWithNonZeroExit) {
   EXPECT_NE(missing.status, 0);
   EXPECT_NE(missing.err.find("no such run"), std::string::npos) << missing.err;
 #endif
+}
+
+namespace {
+// Noise-free momentum-theory runs (no gravity in the entry) written as CSV, with their setups.
+std::string write_run(const ScratchDir& dir, const std::string& name, const SyntheticWedge& w) {
+  const std::string run = dir / name;
+  fs::create_directories(run);
+  write_history_csv(make_history(w), run + "/history.csv");
+  return run;
+}
+}  // namespace
+
+TEST(AnalyzeStudy, GroupsAreFittedApart) {
+  // Two wedges (masses 4.6842 and 9.3684 kg/m) at three speeds each, in one call: two groups,
+  // each fit recovering its own S_T = M tan^2(beta)/gamma^2 from raw peaks (sampling error
+  // 1e-3, as in RecoversShapeFactorOfSyntheticRuns), and Table 2 written with a row each.
+  ScratchDir dir("analyze_groups");
+  AnalyzeOptions o;
+  o.fit_raw_peaks = true;
+  o.plots = false;
+  o.out_dir = dir / "out";
+  for (double mass : {4.6842, 9.3684})
+    for (double v0 : {2.0, 4.0, 6.0}) {
+      SyntheticWedge w;
+      w.mass = mass;
+      w.v0 = v0;
+      w.with_ax = false;
+      o.runs.push_back(write_run(dir, "m" + std::to_string(int(mass)) + "_v" + std::to_string(int(v0)), w));
+      RunSetup s;
+      s.group = "mass=" + std::to_string(mass);
+      s.wedge = WedgeSetup{deg_to_rad(w.beta_deg), deg_to_rad(w.beta_deg), mass, 0.0};
+      o.setups.push_back(s);
+    }
+  AnalyzeReport r = analyze_runs(o);
+  ASSERT_EQ(r.groups.size(), 2u);
+  for (const GroupSeries& g : r.groups) {
+    ASSERT_TRUE(g.fitted) << g.label;
+    ASSERT_EQ(g.runs.size(), 3u);
+    const double mass = r.wedges[g.runs[0]]->mass;
+    EXPECT_NEAR(g.fits.shape_factor_st / shape_factor_table2(deg_to_rad(30.0), 1.1967, mass), 1.0, 1e-3) << g.label;
+  }
+  EXPECT_FALSE(r.pile_up.present);  // one angle
+  write_report_files(r);
+  const std::string md = read_file(o.out_dir + "/table2.md");
+  EXPECT_NE(md.find("| mass=4.684200 | 3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| mass=9.368400 | 3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("S_T [kg/m] (the paper's S)"), std::string::npos) << md;
+}
+
+TEST(AnalyzeStudy, PileUpOfTheoryRunsIsThePapersFitAndTheLowessBiasIsMeasured) {
+  // Asymmetric wedges of one vertex angle (beta_L + beta_R = 40 deg) whose histories are momentum
+  // theory with beta_bar (eq 15) and the paper's gamma_bar: eq (16) of their raw peaks gives the
+  // paper's fit back (sampling error 1e-4 of the peak: 1e-3 on gamma_bar), and a_zmax is
+  // smallest at beta_L = beta_R. The LOWESS bias that analyze reports is the smoothing's error
+  // on the peak of the same theory sampled as the run, so on these runs it must equal the actual
+  // error of the smoothed peak (to 1e-4), and it is below 1% at span 0.1 on a record that ends at
+  // 2.5 t* after contact, as the studies' cases do ([time] end_at_depth). The bias grows with the
+  // record's length, since the span is a fraction of its samples: 1.8 to 3.3% on these runs'
+  // default 12 ms (5 t*).
+  ScratchDir dir("analyze_pile_up");
+  AnalyzeOptions o;
+  o.fit_raw_peaks = true;
+  o.plots = false;
+  o.out_dir = dir / "out";
+  const double pairs[3][2] = {{20, 20}, {15, 25}, {10, 30}};
+  for (const auto& p : pairs) {
+    const double bb = average_deadrise(deg_to_rad(p[0]), deg_to_rad(p[1]));
+    SyntheticWedge w;
+    w.beta_deg = rad_to_deg(bb);
+    w.gamma = paper_pile_up_fit(bb);
+    w.with_ax = false;
+    w.t_end = w.t_contact + 2.5 * time_at_peak(bb, w.gamma, w.mass, w.v0);
+    o.runs.push_back(write_run(dir, "b" + std::to_string(int(p[0])), w));
+    RunSetup s;
+    s.group = "beta_left_deg=" + std::to_string(int(p[0]));
+    s.wedge = WedgeSetup{deg_to_rad(p[0]), deg_to_rad(p[1]), w.mass, 0.0};
+    o.setups.push_back(s);
+  }
+  const AnalyzeReport r = analyze_runs(o);
+  ASSERT_TRUE(r.pile_up.present);
+  EXPECT_NEAR(r.pile_up.fit.slope, paper_pile_up_fit_slope, 5e-3);
+  EXPECT_NEAR(r.pile_up.fit.intercept, paper_pile_up_fit_intercept, 2e-3);
+  EXPECT_LT(r.pile_up.largest_difference, 1e-3);
+  EXPECT_LT(r.peaks[0].raw.a_zmax, r.peaks[1].raw.a_zmax);
+  EXPECT_LT(r.peaks[1].raw.a_zmax, r.peaks[2].raw.a_zmax);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const RunTheory& t = *r.theory[i];
+    const double actual = r.peaks[i].smoothed.a_zmax / t.a_zmax - 1.0;
+    EXPECT_NEAR(t.lowess_bias, actual, 1e-4) << i;
+    EXPECT_LT(std::abs(t.lowess_bias), 0.01) << i;
+    EXPECT_NEAR(r.peaks[i].raw.a_zmax / t.a_zmax, 1.0, 1e-3) << i;
+  }
+  AnalyzeOptions one = o;
+  one.runs = {o.runs[0]};
+  one.setups = {o.setups[0]};
+  const AnalyzeReport single = analyze_runs(one);  // one wedge run: compared with theory, no fits
+  EXPECT_FALSE(single.groups[0].fitted);
+  EXPECT_NE(format_report(single).find("momentum theory beside the wedge runs"), std::string::npos);
 }

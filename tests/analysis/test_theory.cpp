@@ -270,3 +270,22 @@ TEST(Theory, RejectsBadInput) {
   in.v0 = 5.5;
   EXPECT_NO_THROW(evaluate_theory(in));
 }
+
+// Momentum theory with gravity. Without gravity it is eq (1) (the RK4 and the parabola through
+// the peak agree to 1e-6); with it the 20-degree wedge of 4.6842 kg/m peaks at kappa = 0.8385 at
+// 2 m/s (the value the issue quotes), and the effect fades as g t* / v0 does.
+TEST(Theory, MomentumTheoryWithGravityIsEq1WithoutGravity) {
+  const double beta = deg_to_rad(20.0), gamma = 1.266, mass = 4.6842;
+  for (double v0 : {2.0, 5.5}) {
+    const GravityPeak p = momentum_theory_with_gravity(beta, gamma, mass, v0, 0.0);
+    EXPECT_NEAR(p.a_zmax / peak_acceleration(beta, gamma, mass, v0), 1.0, 1e-6) << v0;
+    EXPECT_NEAR(p.z_star / penetration_at_peak(beta, gamma, mass), 1.0, 1e-6) << v0;
+    EXPECT_NEAR(p.t_star / time_at_peak(beta, gamma, mass, v0), 1.0, 1e-6) << v0;
+    EXPECT_NEAR(p.kappa, 5.0 / 6.0, 1e-6) << v0;
+  }
+  const GravityPeak slow = momentum_theory_with_gravity(beta, gamma, mass, 2.0, 9.81);
+  EXPECT_NEAR(slow.kappa, 0.8385, 5e-5);
+  const GravityPeak fast = momentum_theory_with_gravity(beta, gamma, mass, 6.0, 9.81);
+  EXPECT_GT(fast.kappa, 5.0 / 6.0);
+  EXPECT_LT(fast.kappa - 5.0 / 6.0, (slow.kappa - 5.0 / 6.0) / 5.0);
+}
