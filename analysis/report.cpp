@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/field_plot.hpp"
 #include "analysis/plots.hpp"
 
 namespace plunge::analysis {
@@ -201,6 +202,27 @@ std::string format_report(const AnalyzeReport& r) {
          << pad(num(t.gravity.kappa, "%.4f"), w) << pad(num(t.gamma_bar, "%.4f"), w) << pad(percent(t.lowess_bias), w)
          << "\n";
     }
+  }
+  if (r.peaks.size() == 1 && r.theory[0]) {
+    // One run (the main job): its peak beside momentum theory, quantity by quantity.
+    const RunTheory& t = *r.theory[0];
+    const PeakState& s = chosen(r, 0);
+    const double v0 = r.peaks[0].contact.v_z0;
+    os << "\nthe run against von Karman's momentum theory, eq (1) with the paper's gamma = " << num(t.gamma_fit, "%.4g")
+       << " at beta = " << num(rad_to_deg(t.beta_bar), "%.4g") << " deg, and the same theory with gravity:\n"
+       << "  " << pad("", 16) << pad("run", 12) << pad("eq (1)", 12) << pad("run/eq (1)", 12) << "with gravity\n";
+    auto row = [&](const char* name, double run, double eq1, double grav, double scale) {
+      os << "  " << pad(name, 16) << pad(num(run * scale, "%.5g"), 12) << pad(num(eq1 * scale, "%.5g"), 12)
+         << pad(percent(run / eq1 - 1), 12) << num(grav * scale, "%.5g") << "\n";
+    };
+    row("a_zmax [m/s^2]", s.a_zmax, t.a_zmax, t.gravity.a_zmax, 1);
+    row("t* [ms]", s.t_star, t.t_star, t.gravity.t_star, 1e3);
+    row("z* [mm]", s.z_star, t.z_star, t.gravity.z_star, 1e3);
+    row("v_z* [m/s]", s.vz_star, velocity_ratio_at_peak * v0, t.gravity.vz_star, 1);
+    row("kappa [-]", s.kappa, velocity_ratio_at_peak, t.gravity.kappa, 1);
+    os << "  (v_z0 = " << num(v0, "%.5g") << " m/s at first contact; a_zmax is the body's acceleration, read from the "
+       << (r.options.fit_raw_peaks ? "raw signal" : "LOWESS curve") << ", whose bias on the theory's peak sampled as the run is "
+       << percent(t.lowess_bias) << ")\n";
   }
   if (r.pile_up.present) {
     const PileUpStudy& p = r.pile_up;
@@ -541,6 +563,36 @@ void write_report_files(AnalyzeReport& r) {
     save(f4b, "fig4b_zstar_vs_v0.png");
     save(f4c, "fig4c_vzstar_vs_v0.png");
     save(f4d, "fig4d_kappa_vs_v0.png");
+  }
+
+  // The water and the pressure around each wedge at its a_z peak, where the run kept them
+  // ([output] snapshot_at_peak = "a_z": RUN/peak_a_z/fields/). The window spans twice the
+  // wetted width of momentum theory at the peak on either side.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!r.theory[i]) continue;
+    const fs::path folder = fs::is_directory(r.peaks[i].source) ? fs::path(r.peaks[i].source) : fs::path(r.peaks[i].source).parent_path();
+    const fs::path fields = folder / "peak_a_z" / "fields";
+    if (!fs::is_directory(fields)) continue;
+    std::string snapshot;
+    for (const auto& e : fs::directory_iterator(fields))
+      if (e.path().extension() == ".h5") snapshot = e.path().string();
+    if (snapshot.empty()) continue;
+    const WedgeSetup& w = *r.wedges[i];
+    const RunTheory& t = *r.theory[i];
+    const double depth = std::max(chosen(r, i).z_star, t.z_star);
+    FieldPlotSpec spec;
+    spec.x0 = -2.0 * t.gamma_fit * depth / std::tan(w.beta_left);
+    spec.x1 = 2.0 * t.gamma_fit * depth / std::tan(w.beta_right);
+    spec.z0 = w.water_level - 3.0 * depth;
+    spec.z1 = w.water_level + 1.5 * depth;
+    spec.mirror_x = w.half;
+    spec.width_px = 1000;
+    spec.height_px = 560;
+    spec.title = run_name(r.peaks[i].source) + ": p and the free surface at the a#dz#u peak, t = " +
+                 num(1e3 * r.peaks[i].raw.t_star, "%.4g") + " ms after contact";
+    const std::string name = "peak_field_" + run_name(r.peaks[i].source) + ".png";
+    write_field_png(snapshot, spec, at(name));
+    r.files.push_back(at(name));
   }
 
   if (r.pile_up.present) {

@@ -23,6 +23,8 @@ struct WedgeSetup {
   double beta_left = 0.0, beta_right = 0.0;
   double mass = 0.0;      // kg/m
   double gravity = 9.81;  // m/s^2
+  double water_level = 0.0;  // m, where the undisturbed free surface lies
+  bool half = false;         // modelled on a symmetry plane through the keel (x >= 0)
 };
 
 struct RunSetup {

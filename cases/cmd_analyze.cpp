@@ -43,6 +43,8 @@ std::optional<analysis::WedgeSetup> wedge_of(const std::string& run) {
   const bool half = c.boundaries.side[0] == solver::BoundaryKind::symmetry && b.position[0] == c.axis[0].lo;
   w.mass = half ? 2 * b.mass : b.mass;
   w.gravity = c.fluids.gravity;
+  w.water_level = c.water.level.value_or(0.0);
+  w.half = half;
   return w;
 }
 

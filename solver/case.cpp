@@ -554,8 +554,29 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
       if (body.deadrise_deg >= 90) b.fail_at(b.node("deadrise_deg"), "deadrise_deg", "= 90 is not a wedge");
       body.half_width = b.number("half_width", body.half_width, 0, huge, true, true);
     } else if (body.type == BodyType::asymmetric_wedge) {
-      body.beta_left_deg = b.number("beta_left_deg", body.beta_left_deg, 0, 89.999, true, true);
-      body.beta_right_deg = b.number("beta_right_deg", body.beta_right_deg, 0, 89.999, true, true);
+      // Either the two angles, or a family of constant vertex angle (the paper's section 3.2.1):
+      // its symmetric member's deadrise_deg and asymmetry_deg, beta_L = deadrise - asymmetry and
+      // beta_R = deadrise + asymmetry, so that a sweep over asymmetry_deg keeps beta_L + beta_R.
+      if (b.node("deadrise_deg")) {
+        for (const char* k : {"beta_left_deg", "beta_right_deg"})
+          if (b.node(k))
+            b.fail_at(b.node(k), k, "is given with deadrise_deg: give beta_left_deg and beta_right_deg, or deadrise_deg and asymmetry_deg");
+        const double mean = b.number("deadrise_deg", 0, 0, 90, true, true);
+        const double half = b.number("asymmetry_deg", 0, -90, 90);
+        body.beta_left_deg = mean - half;
+        body.beta_right_deg = mean + half;
+        const char* blame = b.node("asymmetry_deg") ? "asymmetry_deg" : "deadrise_deg";
+        for (double beta : {body.beta_left_deg, body.beta_right_deg})
+          if (!(beta > 0 && beta < 89.999))
+            b.fail_at(b.node(blame), blame,
+                      "gives beta_left = " + fmt(body.beta_left_deg) + " deg and beta_right = " + fmt(body.beta_right_deg) +
+                          " deg; both must lie in (0, 89.999) deg");
+      } else {
+        if (b.node("asymmetry_deg"))
+          b.fail_at(b.node("asymmetry_deg"), "asymmetry_deg", "needs deadrise_deg (the symmetric member of the family)");
+        body.beta_left_deg = b.number("beta_left_deg", body.beta_left_deg, 0, 89.999, true, true);
+        body.beta_right_deg = b.number("beta_right_deg", body.beta_right_deg, 0, 89.999, true, true);
+      }
       body.height = b.number("height", body.height, 0, huge, true, true);
     } else if (body.type == BodyType::stl) {
       body.stl_file = b.string("file", body.stl_file);
@@ -706,6 +727,7 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     sc.pressure_tolerance = t.number("pressure_tolerance", sc.pressure_tolerance, 0, 1, true);
     sc.pressure_max_iterations = static_cast<int>(t.integer("pressure_max_iterations", sc.pressure_max_iterations, 1, 1000000));
     sc.max_courant_abort = t.number("max_courant_abort", sc.max_courant_abort, 0, 1000, true);
+    sc.warn_air_speed = t.number("warn_air_speed", sc.warn_air_speed, 0, huge);
     sc.max_air_speed = t.number("max_air_speed", sc.max_air_speed, 0, huge);
     sc.max_water_speed = t.number("max_water_speed", sc.max_water_speed, 0, huge);
     t.finish();

@@ -117,10 +117,42 @@ std::string Simulation::speed_cause() const {
   why << "Mach number: the " << (c.air ? "air" : "water") << " moves at " << c.speed << " m/s in the cell at ("
       << c.position[0] << ", " << c.position[1] << ", " << c.position[2] << ") m of the grid, above [solver] "
       << (c.air ? "max_air_speed" : "max_water_speed") << " = " << c.limit
-      << " m/s (Mach 0.3, past which an incompressible model does not hold): a numerical runaway, most often in cut "
-         "cells a small fraction of a cell thick or in cells stretched far from square there; refine or even out the "
-         "cells around that point, or raise the limit if the speed is real";
+      << " m/s (" << (c.air ? "Mach 3" : "Mach 0.3") << " with the defaults): most likely a numerical runaway, "
+         "most often in cut cells a small fraction of a cell thick or in cells stretched far from square there; "
+         "refine or even out the cells around that point, or raise the limit if the speed is real";
   return why.str();
+}
+
+void Simulation::warn_air_speed(std::ostream& log, bool last) {
+  const double limit = case_.solver.warn_air_speed;
+  if (limit <= 0) return;
+  const FlowSolver::SpeedCheck c = flow_->check_speed(limit, 0);
+  AirSpell& a = air_spell_;
+  const bool above = c.ratio > 1 && std::isfinite(c.speed);
+  if (above) {
+    if (!a.above) {
+      a = AirSpell();
+      a.above = true;
+      a.first_step = step_;
+      log << "  warning: step " << step_ << ", t = " << time_ << " s: the air moves at " << c.speed
+          << " m/s at (" << c.position[0] << ", " << c.position[1] << ", " << c.position[2]
+          << ") m of the grid, above warn_air_speed = " << limit
+          << " m/s (Mach 0.3): an incompressible model is rough there (air squeezed between the body and the water "
+             "goes this fast in it; a numerical runaway keeps growing and is stopped at max_air_speed)\n";
+    }
+    ++a.steps;
+    if (c.speed > a.peak) {
+      a.peak = c.speed;
+      a.peak_step = step_;
+      for (int d = 0; d < 3; ++d) a.position[d] = c.position[d];
+    }
+  }
+  if (a.above && (!above || last)) {
+    log << "  warning: the air was above warn_air_speed for " << a.steps << " steps from step " << a.first_step
+        << (above ? " (to the end)" : "") << ", at most " << a.peak << " m/s at step " << a.peak_step << " at ("
+        << a.position[0] << ", " << a.position[1] << ", " << a.position[2] << ") m of the grid\n";
+    a.above = false;
+  }
 }
 
 GuardSample Simulation::guard_sample(const StepStats& st, double dt, double t_new) const {
@@ -533,6 +565,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
       history->append(history_row(st, dt, volume));
     }
     track_peak(st);
+    warn_air_speed(log, !(time_ < tc.end - t_eps) || (tc.max_steps > 0 && step_ >= tc.max_steps) || deep_enough());
     if (!cause.empty()) {
       // The step is finite: its fields are the last good ones, written (with a checkpoint of
       // them) before the stop.

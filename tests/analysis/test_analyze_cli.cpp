@@ -404,7 +404,7 @@ TEST(AnalyzeStudy, GroupsAreFittedApart) {
       o.runs.push_back(write_run(dir, "m" + std::to_string(int(mass)) + "_v" + std::to_string(int(v0)), w));
       RunSetup s;
       s.group = "mass=" + std::to_string(mass);
-      s.wedge = WedgeSetup{deg_to_rad(w.beta_deg), deg_to_rad(w.beta_deg), mass, 0.0};
+      s.wedge = WedgeSetup{deg_to_rad(w.beta_deg), deg_to_rad(w.beta_deg), mass, 0.0, 0.0, false};
       o.setups.push_back(s);
     }
   AnalyzeReport r = analyze_runs(o);
@@ -449,7 +449,7 @@ TEST(AnalyzeStudy, PileUpOfTheoryRunsIsThePapersFitAndTheLowessBiasIsMeasured) {
     o.runs.push_back(write_run(dir, "b" + std::to_string(int(p[0])), w));
     RunSetup s;
     s.group = "beta_left_deg=" + std::to_string(int(p[0]));
-    s.wedge = WedgeSetup{deg_to_rad(p[0]), deg_to_rad(p[1]), w.mass, 0.0};
+    s.wedge = WedgeSetup{deg_to_rad(p[0]), deg_to_rad(p[1]), w.mass, 0.0, 0.0, false};
     o.setups.push_back(s);
   }
   const AnalyzeReport r = analyze_runs(o);
