@@ -642,25 +642,25 @@ void write_report_files(AnalyzeReport& r) {
     }
     {
       PlotSpec spec;
-      spec.title = "Fig. 14b: #gg#u-#d against tan #gb#u-#d (eq (16) per run)";
-      spec.x_label = "tan #gb#u-#d [-]";
-      spec.y_label = "#gg#u-#d [-]";
+      spec.title = "Fig. 14b: #gg#davg#u against tan #gb#davg#u (eq (16) per run)";
+      spec.x_label = "tan #gb#davg#u [-]";
+      spec.y_label = "#gg#davg#u [-]";
       spec.y_headroom = 0.5;
       spec.series.push_back(scatter(tb, gb, "runs" + peaks_of, 0));
       spec.series.push_back(styled(curve(p.tan_lo - pad_t, p.tan_hi + pad_t, [&](double x) { return p.fit(x); }),
-                                   "fit " + num(p.fit.slope, "%.4f") + " tan #gb#u-#d " + (p.fit.intercept < 0 ? "- " : "+ ") +
+                                   "fit " + num(p.fit.slope, "%.4f") + " tan #gb#davg#u " + (p.fit.intercept < 0 ? "- " : "+ ") +
                                        num(std::abs(p.fit.intercept), "%.4f"),
                                    0));
       spec.series.push_back(styled(curve(p.tan_lo - pad_t, p.tan_hi + pad_t,
                                          [](double x) { return paper_pile_up_fit_slope * x + paper_pile_up_fit_intercept; }),
-                                   "the paper: -0.3245 tan #gb#u-#d + 1.3841", 1, PlotSeries::Style::dashed));
+                                   "the paper: -0.3245 tan #gb#davg#u + 1.3841", 1, PlotSeries::Style::dashed));
       save(spec, "fig14b_gamma_bar_vs_tan_beta_bar.png");
     }
     auto fig15 = [&](const char* name, const std::string& title, const std::string& y_label, const std::vector<double>& y,
                      const std::vector<double>* theory, const std::string& theory_label, double constant) {
       PlotSpec spec;
       spec.title = title;
-      spec.x_label = "#gb#u-#d [deg]";
+      spec.x_label = "#gb#davg#u [deg]";
       spec.y_label = y_label;
       spec.y_headroom = 0.5;
       spec.series.push_back(scatter(beta_deg, y, "runs" + peaks_of, 0));
@@ -671,11 +671,11 @@ void write_report_files(AnalyzeReport& r) {
                                      theory_label, 1, PlotSeries::Style::dashed));
       save(spec, name);
     };
-    fig15("fig15a_azmax_vs_beta_bar.png", "Fig. 15a: a#dz,max#u against #gb#u-#d", "a#dz,max#u [m/s#u2#d]", az, &az_th,
-          "eq (17a), the paper's #gg#u-#d fit", 0);
-    fig15("fig15b_kappa_vs_beta_bar.png", "Fig. 15b: #gk against #gb#u-#d", "#gk [-]", kap, nullptr, "5/6", velocity_ratio_at_peak);
-    fig15("fig15c_tstar_vs_beta_bar.png", "Fig. 15c: t* against #gb#u-#d", "t* [s]", ts, &ts_th, "eq (17d)", 0);
-    fig15("fig15d_zstar_vs_beta_bar.png", "Fig. 15d: z* against #gb#u-#d", "z* [m]", zs, &zs_th, "eq (17b)", 0);
+    fig15("fig15a_azmax_vs_beta_bar.png", "Fig. 15a: a#dz,max#u against #gb#davg#u", "a#dz,max#u [m/s#u2#d]", az, &az_th,
+          "eq (17a), the paper's #gg#davg#u fit", 0);
+    fig15("fig15b_kappa_vs_beta_bar.png", "Fig. 15b: #gk against #gb#davg#u", "#gk [-]", kap, nullptr, "5/6", velocity_ratio_at_peak);
+    fig15("fig15c_tstar_vs_beta_bar.png", "Fig. 15c: t* against #gb#davg#u", "t* [s]", ts, &ts_th, "eq (17d)", 0);
+    fig15("fig15d_zstar_vs_beta_bar.png", "Fig. 15d: z* against #gb#davg#u", "z* [m]", zs, &zs_th, "eq (17b)", 0);
   }
 }
 

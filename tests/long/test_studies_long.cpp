@@ -1,6 +1,8 @@
 // The paper's 2D studies at 0.5 mm (label `long`): the full speed set of the symmetric study and
 // two vertex angles of the asymmetric one, with the bounds of 5% (tests/unit/study_checks.hpp).
 //   ./tests/plunge_long_tests --gtest_filter='StudiesLong.*'
+// (the symmetric study takes about 20 min on 2 cores, the asymmetric one about 50 min). With
+// PLUNGE_STUDIES_DIR=DIR the sweeps are kept in DIR/<case name> and resume there.
 #include <gtest/gtest.h>
 
 #include "tests/unit/cli_helpers.hpp"

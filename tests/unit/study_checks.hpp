@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -60,9 +61,15 @@ inline CsvTable read_csv(const std::filesystem::path& path) {
 }
 
 // `plunge sweep CASE VARY -o DIR` then `plunge analyze DIR -o DIR/analysis`, both succeeding; the
-// wall time of the sweep is printed for the closing notes.
+// wall time of the sweep is printed for the closing notes. DIR is dir/sweep, or, when the
+// environment sets PLUNGE_STUDIES_DIR, $PLUNGE_STUDIES_DIR/<case name without .toml>, which is
+// kept: a sweep resumes, so the same command again skips the points it finished (a long study
+// interrupted, or checked again after its run).
 inline std::filesystem::path run_study(const std::filesystem::path& dir, const std::string& case_name, const std::string& vary) {
-  const std::filesystem::path sweep = dir / "sweep", out = sweep / "analysis";
+  const char* keep = std::getenv("PLUNGE_STUDIES_DIR");
+  const std::filesystem::path sweep =
+      keep && *keep ? std::filesystem::path(keep) / std::filesystem::path(case_name).stem() : dir / "sweep";
+  const std::filesystem::path out = sweep / "analysis";
   const std::string case_file = std::string(PLUNGE_SOURCE_DIR) + "/cases/" + case_name;
   const auto start = std::chrono::steady_clock::now();
   const CliResult s = run_plunge("sweep " + case_file + " " + vary + " -o " + sweep.string(), dir / "sweep.log");
@@ -91,7 +98,8 @@ inline void check_v0_study(const std::filesystem::path& analysis_dir, double bou
   for (std::size_t i = 0; i < theory.rows; ++i) {
     const double v0 = theory.number("v_z0[m/s]", i), a = theory.number("a_zmax[m/s2]", i);
     const double eq1a = peak_acceleration(deg_to_rad(20.0), 1.266, 4.6842, v0);
-    EXPECT_NEAR(theory.number("a_zmax_eq1a[m/s2]", i) / eq1a, 1.0, 1e-9) << "analyze's eq (1a) at v0 = " << v0;
+    // analyze takes gamma from the paper's fit, 1.26599 at 20 deg: 7e-6 from 1.266.
+    EXPECT_NEAR(theory.number("a_zmax_eq1a[m/s2]", i) / eq1a, 1.0, 1e-5) << "analyze's eq (1a) at v0 = " << v0;
     EXPECT_NEAR(a / eq1a, 1.0, bound) << "a_zmax at v0 = " << v0;
     EXPECT_NEAR(theory.number("kappa[-]", i), theory.number("kappa_gravity[-]", i), 0.02) << "kappa at v0 = " << v0;
     log_v0.push_back(std::log(v0));
