@@ -9,6 +9,8 @@
 // holds for a pitched body, where the grid lines are not axis-aligned.
 #include "analysis/field_plot.hpp"
 
+#include "analysis/plots.hpp"
+
 #include <hdf5.h>
 #include <plplot/plstream.h>
 
@@ -306,17 +308,6 @@ void set_pressure_colours(plstream& pls) {
   pls.scmap1l(true, 5, at, r, g, b);
 }
 
-bool pngcairo_available() {
-  int ndev = 128;
-  std::vector<const char*> menu(static_cast<std::size_t>(ndev)), names(static_cast<std::size_t>(ndev));
-  const char** pm = menu.data();
-  const char** pn = names.data();
-  plgDevs(&pm, &pn, &ndev);
-  for (int i = 0; i < ndev; ++i)
-    if (pn[i] && std::string(pn[i]) == "pngcairo") return true;
-  return false;
-}
-
 }  // namespace
 
 void write_field_png(const std::string& snapshot_h5, const FieldPlotSpec& spec, const std::string& png_path) {
@@ -325,7 +316,7 @@ void write_field_png(const std::string& snapshot_h5, const FieldPlotSpec& spec, 
     throw std::runtime_error(snapshot_h5 + ": the plot window needs x0 < x1 and z0 < z1, finite");
   if (spec.width_px <= 0 || spec.height_px <= 0)
     throw std::runtime_error(png_path + ": the image size needs width_px and height_px above 0");
-  if (!pngcairo_available())
+  if (!png_plots_available())
     throw std::runtime_error(png_path + ": PLplot has no pngcairo device (install plplot-driver-cairo)");
 
   PlotGrid g = crop_to_window(read_snapshot(snapshot_h5), spec, snapshot_h5);

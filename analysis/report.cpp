@@ -462,27 +462,23 @@ void write_report_files(AnalyzeReport& r) {
   if (fitted) {
     // Figs 3b and 4a-d: each fitted group's points, its fit, eq (2)-(4) from its S_T, and
     // momentum theory with gravity for its wedge.
-    PlotSpec f3b, f4a, f4b, f4c, f4d;
-    f3b.title = "Fig. 3b: a#dz,max#u against v#dz0#u#u2#d";
-    f3b.x_label = "v#dz0#u#u2#d [m#u2#d/s#u2#d]";
-    f3b.y_label = "a#dz,max#u [m/s#u2#d]";
-    f3b.legend = PlotSpec::Legend::top_left;
-    f4a.title = "Fig. 4a: t* against 1/v#dz0#u";
-    f4a.x_label = "1/v#dz0#u [s/m]";
-    f4a.y_label = "t* [s]";
-    f4a.legend = PlotSpec::Legend::top_left;
-    f4b.title = "Fig. 4b: z* against v#dz0#u";
-    f4b.x_label = "v#dz0#u [m/s]";
-    f4b.y_label = "z* [m]";
-    f4b.y_headroom = 0.5;
-    f4c.title = "Fig. 4c: v#dz#u* against v#dz0#u";
-    f4c.x_label = "v#dz0#u [m/s]";
-    f4c.y_label = "v#dz#u* [m/s]";
-    f4c.legend = PlotSpec::Legend::top_left;
-    f4d.title = "Fig. 4d: #gk = v#dz#u*/v#dz0#u against v#dz0#u";
-    f4d.x_label = "v#dz0#u [m/s]";
-    f4d.y_label = "#gk [-]";
-    f4d.y_headroom = 0.6;
+    const auto spec = [](const char* title, const char* x_label, const char* y_label, PlotSpec::Legend legend,
+                         double headroom) {
+      PlotSpec p;
+      p.title = title;
+      p.x_label = x_label;
+      p.y_label = y_label;
+      p.legend = legend;
+      p.y_headroom = headroom;
+      return p;
+    };
+    const auto left = PlotSpec::Legend::top_left, right = PlotSpec::Legend::top_right;
+    PlotSpec f3b = spec("Fig. 3b: a#dz,max#u against v#dz0#u#u2#d", "v#dz0#u#u2#d [m#u2#d/s#u2#d]",
+                        "a#dz,max#u [m/s#u2#d]", left, 0.05);
+    PlotSpec f4a = spec("Fig. 4a: t* against 1/v#dz0#u", "1/v#dz0#u [s/m]", "t* [s]", left, 0.05);
+    PlotSpec f4b = spec("Fig. 4b: z* against v#dz0#u", "v#dz0#u [m/s]", "z* [m]", right, 0.5);
+    PlotSpec f4c = spec("Fig. 4c: v#dz#u* against v#dz0#u", "v#dz0#u [m/s]", "v#dz#u* [m/s]", left, 0.05);
+    PlotSpec f4d = spec("Fig. 4d: #gk = v#dz#u*/v#dz0#u against v#dz0#u", "v#dz0#u [m/s]", "#gk [-]", right, 0.6);
     int colour = 0;
     double vmax_all = 0;
     for (const GroupSeries& g : r.groups)

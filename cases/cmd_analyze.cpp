@@ -25,10 +25,18 @@ fs::path run_folder(const std::string& run) { return fs::is_directory(run) ? fs:
 // or asymmetric wedge at zero pitch, moving vertically. A wedge on an x_lo symmetry plane through
 // its keel is half of a wedge of twice its mass (cases/wedge_drop_half.toml). Anything else, or
 // no case.toml, gives no theory.
-std::optional<analysis::WedgeSetup> wedge_of(const std::string& run) {
+std::optional<analysis::WedgeSetup> wedge_of(const std::string& run, std::ostream& err) {
   const fs::path file = run_folder(run) / "case.toml";
   if (!fs::exists(file)) return std::nullopt;
-  const solver::Case c = solver::load_case(file.string());
+  solver::Case c;
+  try {
+    c = solver::load_case(file.string());
+  } catch (const std::exception& e) {
+    // A case that no longer parses (a moved STL file, an older schema) leaves the run without
+    // theory, not without its peaks.
+    err << "plunge analyze: warning: " << e.what() << "; no theory beside " << run << "\n";
+    return std::nullopt;
+  }
   const solver::Body& b = c.body;
   if (c.axis[1].cells != 1 || b.pitch_deg != 0 || c.motion.mode == solver::MotionMode::fixed) return std::nullopt;
   analysis::WedgeSetup w;
@@ -62,7 +70,7 @@ Expanded expand_runs(const std::vector<std::string>& runs, std::ostream& err) {
     const fs::path manifest = fs::path(r) / "sweep.toml";
     if (!fs::is_directory(r) || !fs::exists(manifest)) {
       analysis::RunSetup s;
-      s.wedge = wedge_of(r);
+      s.wedge = wedge_of(r, err);
       if (s.wedge) {
         std::ostringstream label;
         label << std::setprecision(4) << analysis::rad_to_deg(s.wedge->beta_left);
@@ -88,7 +96,7 @@ Expanded expand_runs(const std::vector<std::string>& runs, std::ostream& err) {
         s.group += (s.group.empty() ? "" : ",") + key.substr(key.rfind('.') + 1) + "=" + p.values[a];
       }
       out.runs.push_back((fs::path(r) / p.name).string());
-      s.wedge = wedge_of(out.runs.back());
+      s.wedge = wedge_of(out.runs.back(), err);
       out.setups.push_back(s);
     }
   }

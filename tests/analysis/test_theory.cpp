@@ -289,3 +289,14 @@ TEST(Theory, MomentumTheoryWithGravityIsEq1WithoutGravity) {
   EXPECT_GT(fast.kappa, 5.0 / 6.0);
   EXPECT_LT(fast.kappa - 5.0 / 6.0, (slow.kappa - 5.0 / 6.0) / 5.0);
 }
+
+// The numbers for the asymmetric study at beta_L + beta_R = 40 deg: the paper's fit gives
+// gamma_bar / tan(beta_bar) = 3.48, 3.74 and 4.80 for (20, 20), (15, 25) and (10, 30) (printed to
+// 3 digits: 5e-3).
+TEST(Theory, PaperFitAtAVertexAngleOf140Degrees) {
+  const double pairs[3][3] = {{20, 20, 3.48}, {15, 25, 3.74}, {10, 30, 4.80}};
+  for (const auto& p : pairs) {
+    const double bb = average_deadrise(deg_to_rad(p[0]), deg_to_rad(p[1]));
+    EXPECT_NEAR(paper_pile_up_fit(bb) / std::tan(bb), p[2], 5e-3) << p[0] << "/" << p[1];
+  }
+}

@@ -71,7 +71,7 @@ TEST(CaseFile, UnknownKeyNamesFileLineAndKey) {
             "stretch_ratio, zones)");
   EXPECT_EQ(error_of(std::string(good) + "[solverr]\nx = 1\n"),
             "bad.toml:18: solverr: unknown key; did you mean solver? (known here: body, boundary, case, fluids, grid, "
-            "motion, output, solver, time, water)");
+            "motion, output, solver, time, turbulence, water)");
 }
 
 TEST(CaseFile, WrongTypeIsAnError) {
