@@ -599,7 +599,14 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
     if (now - last_print > std::chrono::seconds(2) || last) {
       last_print = now;
       const double wall = std::chrono::duration<double>(now - start).count();
-      const double eta = wall / (time_ - time_at_start) * (tc.end - time_);
+      double remaining = tc.end - time_;
+      if (tc.end_at_depth && body_) {
+        // The run ends at a depth: the time left at the body's present downward speed.
+        const double down = -body_->rigid_body().state().velocity[2];
+        const double to_go = *tc.end_at_depth + body_->lowest_point_height();
+        if (down > 0) remaining = std::min(remaining, std::max(to_go, 0.0) / down);
+      }
+      const double eta = wall / (time_ - time_at_start) * remaining;
       char line[320];
       std::snprintf(line, sizeof line,
                     "  step %6ld  t %.5e s  dt %.3e s  Co %.3f  Co_if %.3f (%d sub)  outer %d (%.1e)  p_iter %d  "
