@@ -35,8 +35,9 @@ std::string peak_case() {
   std::string text = read_text(std::string(PLUNGE_SOURCE_DIR) + "/cases/wedge_drop_half.toml");
   for (int n = 0; n < 2; ++n) text.replace(text.find("spacing = 0.0005"), 16, "spacing = 0.002");
   text.replace(text.find("end = 0.0031"), 12, "end = 0.0018");  // the peak is at 1.41 ms
-  text.replace(text.find("snapshot_interval = 0.0005"), 26,
-               "snapshot_interval = 0.001\ncheckpoint_interval = 0.0005\nsnapshot_at_peak = \"a_z\"");
+  text.replace(text.find("snapshot_interval = 0.0005"), 26, "snapshot_interval = 0.001\ncheckpoint_interval = 0.0005");
+  // The case asks for the peak of a_z itself (the main job draws it).
+  EXPECT_NE(text.find("snapshot_at_peak = \"a_z\""), std::string::npos) << "cases/wedge_drop_half.toml lost snapshot_at_peak";
   return text;
 }
 
