@@ -9,6 +9,7 @@
 // holds for a pitched body, where the grid lines are not axis-aligned.
 #include "analysis/field_plot.hpp"
 
+#include "analysis/h5_read.hpp"
 #include "analysis/plots.hpp"
 
 #include <hdf5.h>
@@ -27,32 +28,6 @@ namespace plunge::analysis {
 namespace {
 
 namespace fs = std::filesystem;
-
-// RAII close for HDF5 identifiers, so an exception midway leaks nothing.
-struct H5Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~H5Handle() {
-    if (id >= 0) close(id);
-  }
-};
-
-// Keeps HDF5's own error stack print quiet while a snapshot is read: the exceptions say what
-// went wrong.
-class QuietHdf5 {
- public:
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietHdf5(const QuietHdf5&) = delete;
-  QuietHdf5& operator=(const QuietHdf5&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
 
 // A dataset of doubles ("cells/p"), its shape in dims.
 std::vector<double> read_dataset(hid_t file, const std::string& path, const std::string& name,

@@ -1,5 +1,6 @@
 // Run history readers (see history.hpp for the formats).
 #include "analysis/history.hpp"
+#include "analysis/h5_read.hpp"
 #include "solver/printable.hpp"
 
 #include <hdf5.h>
@@ -65,15 +66,6 @@ std::size_t first_binary_byte(const std::string& bytes) {
 bool has_extension(const std::string& path, const char* ext) {
   return fs::path(path).extension().string() == ext;
 }
-
-// RAII close for HDF5 identifiers, so an exception midway leaks nothing.
-struct H5Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~H5Handle() {
-    if (id >= 0) close(id);
-  }
-};
 
 struct LinkVisit {
   std::vector<std::string> names;
@@ -185,16 +177,7 @@ ColumnTable read_columns_csv(const std::string& path) {
 
 ColumnTable read_columns_h5(const std::string& path) {
   if (!fs::exists(path)) throw std::runtime_error(path + ": cannot open the history file");
-  // Keep HDF5's own error stack quiet; the messages below say what went wrong.
-  H5E_auto2_t old_func = nullptr;
-  void* old_data = nullptr;
-  H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  struct Restore {
-    H5E_auto2_t f;
-    void* d;
-    ~Restore() { H5Eset_auto2(H5E_DEFAULT, f, d); }
-  } restore{old_func, old_data};
+  QuietHdf5 quiet;  // the messages below say what went wrong
 
   H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) throw std::runtime_error(path + ": not a readable HDF5 file");

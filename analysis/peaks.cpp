@@ -47,6 +47,27 @@ void fill_state(const RunHistory& h, const Contact& c, double t_peak, PeakState&
   s.vx = value_at(h.t, h.vx, t_peak);
 }
 
+// The outermost instants at which f reaches `level` (interpolated between the samples around
+// each crossing), the band's state there.
+PeakBand peak_band_of(const RunHistory& h, const Contact& c, const std::vector<double>& t,
+                      const std::vector<double>& f, double level) {
+  std::size_t lo = 0, hi = f.size() - 1;
+  while (lo < hi && f[lo] < level) ++lo;
+  while (hi > lo && f[hi] < level) --hi;
+  auto crossing = [&](std::size_t below, std::size_t above) {
+    const double w = (level - f[below]) / (f[above] - f[below]);
+    return t[below] + w * (t[above] - t[below]);
+  };
+  const double t_lo = lo > 0 ? crossing(lo - 1, lo) : t[lo];
+  const double t_hi = hi + 1 < f.size() ? crossing(hi + 1, hi) : t[hi];
+  PeakBand b;
+  b.t_star_lo = t_lo - c.t;
+  b.t_star_hi = t_hi - c.t;
+  b.kappa_hi = -interpolate_at(h.t, h.vz, t_lo) / c.v_z0;
+  b.kappa_lo = -interpolate_at(h.t, h.vz, t_hi) / c.v_z0;
+  return b;
+}
+
 }  // namespace
 
 double interpolate_at(const std::vector<double>& t, const std::vector<double>& v, double at) {
@@ -148,6 +169,7 @@ PeakResult extract_peaks(const RunHistory& h, const PeakOptions& options) {
     double t_peak = 0.0;
     refine_maximum(tw, azs, k, t_peak, r.smoothed.a_zmax);
     fill_state(h, c, t_peak, r.smoothed);
+    r.band = peak_band_of(h, c, tw, azs, r.smoothed.a_zmax * (1.0 - peak_band));
     if (!axw.empty()) {
       std::vector<double> axs = lowess(tw, axw, options.smoothing);
       std::size_t kx = 0;

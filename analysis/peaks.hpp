@@ -65,11 +65,24 @@ struct PeakOptions {
   LowessOptions smoothing{0.1, 0, 0.0};
 };
 
+// How well the smoothed peak's instant is defined: the first and last times at which the LOWESS
+// curve of az is within `peak_band` (1%) of its maximum, and the state there. Momentum theory's
+// pulse is flat at its top: with a = 2 C z v0^2 kappa^3 / M and C z^2 = M (1/kappa - 1) (eq 1),
+// a is proportional to kappa^2.5 (1 - kappa)^0.5, so a / a_max = 1 - 10.8 (kappa - 5/6)^2 near the
+// peak: the 1% band holds kappa in 5/6 +- 0.030, and a ripple of 0.45% left in the smooth can move
+// the maximum's kappa (and t*, z*) by 0.02. The band says how far it can move on this signal.
+struct PeakBand {
+  double t_star_lo = 0.0, t_star_hi = 0.0;  // from contact [s]
+  double kappa_lo = 0.0, kappa_hi = 0.0;    // kappa at t_star_hi and at t_star_lo
+};
+constexpr double peak_band = 0.01;
+
 struct PeakResult {
   std::string source;
   Contact contact;
   PeakState raw;
   PeakState smoothed;
+  PeakBand band;  // of the smoothed peak
   // The samples from contact on, with the time shifted to contact, and their smooths (for plots).
   std::vector<double> t_from_contact, az, az_smoothed;
   std::vector<std::string> warnings;

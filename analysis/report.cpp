@@ -145,7 +145,19 @@ void format_group(std::ostringstream& os, const GroupSeries& g, bool named) {
   theory_line("kappa_theory   = 5/6", "kappa", f.rmse_kappa, "");
 }
 
+// A text field of a CSV table, quoted as RFC 4180 has it when it holds a comma, a quote or a line
+// break: a sweep over two keys names its points "deadrise_deg=20,asymmetry_deg=5".
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string q = "\"";
+  for (char ch : text) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
 std::string percent(double ratio_minus_one) { return num(100.0 * ratio_minus_one, "%+.2f") + "%"; }
+
+// kappa over the instants at which the smoothed a_z is within peak_band of its maximum.
+std::string band_text(const PeakBand& b) { return num(b.kappa_lo, "%.3f") + "-" + num(b.kappa_hi, "%.3f"); }
 
 }  // namespace
 
@@ -185,11 +197,11 @@ std::string format_report(const AnalyzeReport& r) {
           "gravity, and the same theory with gravity; gamma_bar is eq (16) of the run's peak; the LOWESS bias is the\n"
           "smoothing's error on the peak of the theory's pulse sampled as the run is):\n";
     const char* th[] = {"run", "beta_bar", "gamma", "a_zmax", "eq_(1a)", "error", "a_zmax_g", "t_star_g", "z_star_g",
-                        "kappa", "kappa_g", "gamma_bar", "LOWESS"};
-    const char* tu[] = {"", "[deg]", "[-]", "[m/s^2]", "[m/s^2]", "", "[m/s^2]", "[s]", "[m]", "[-]", "[-]", "[-]", "bias"};
-    for (std::size_t c = 0; c < 13; ++c) os << pad(th[c], c == 0 ? name_w : w);
+                        "kappa", "kappa_1%", "kappa_g", "gamma_bar", "LOWESS"};
+    const char* tu[] = {"", "[deg]", "[-]", "[m/s^2]", "[m/s^2]", "", "[m/s^2]", "[s]", "[m]", "[-]", "band", "[-]", "[-]", "bias"};
+    for (std::size_t c = 0; c < 14; ++c) os << pad(th[c], c == 0 ? name_w : w + (c == 10 ? 3 : 0));
     os << "\n";
-    for (std::size_t c = 0; c < 13; ++c) os << pad(tu[c], c == 0 ? name_w : w);
+    for (std::size_t c = 0; c < 14; ++c) os << pad(tu[c], c == 0 ? name_w : w + (c == 10 ? 3 : 0));
     os << "\n";
     for (std::size_t i = 0; i < r.peaks.size(); ++i) {
       if (!r.theory[i]) continue;
@@ -199,7 +211,7 @@ std::string format_report(const AnalyzeReport& r) {
          << pad(num(t.gamma_fit, "%.4g"), w) << pad(num(s.a_zmax, "%.5g"), w) << pad(num(t.a_zmax, "%.5g"), w)
          << pad(percent(s.a_zmax / t.a_zmax - 1), w) << pad(num(t.gravity.a_zmax, "%.5g"), w)
          << pad(num(t.gravity.t_star, "%.4g"), w) << pad(num(t.gravity.z_star, "%.4g"), w) << pad(num(s.kappa, "%.4f"), w)
-         << pad(num(t.gravity.kappa, "%.4f"), w) << pad(num(t.gamma_bar, "%.4f"), w) << pad(percent(t.lowess_bias), w)
+         << pad(band_text(r.peaks[i].band), w + 3) << pad(num(t.gravity.kappa, "%.4f"), w) << pad(num(t.gamma_bar, "%.4f"), w) << pad(percent(t.lowess_bias), w)
          << "\n";
     }
   }
@@ -222,7 +234,9 @@ std::string format_report(const AnalyzeReport& r) {
     row("kappa [-]", s.kappa, velocity_ratio_at_peak, t.gravity.kappa, 1);
     os << "  (v_z0 = " << num(v0, "%.5g") << " m/s at first contact; a_zmax is the body's acceleration, read from the "
        << (r.options.fit_raw_peaks ? "raw signal" : "LOWESS curve") << ", whose bias on the theory's peak sampled as the run is "
-       << percent(t.lowess_bias) << ")\n";
+       << percent(t.lowess_bias) << ";\n   the LOWESS curve is within " << num(100 * peak_band, "%.3g") << "% of its maximum from t* = "
+       << num(r.peaks[0].band.t_star_lo * 1e3, "%.4g") << " to " << num(r.peaks[0].band.t_star_hi * 1e3, "%.4g")
+       << " ms, kappa " << band_text(r.peaks[0].band) << ")\n";
   }
   if (r.pile_up.present) {
     const PileUpStudy& p = r.pile_up;
@@ -248,7 +262,7 @@ void write_table2(const AnalyzeReport& r, const std::string& csv, const std::str
   for (const GroupSeries& g : r.groups) {
     if (!g.fitted) continue;
     const SeriesFits& f = g.fits;
-    c << group_name(g.label) << "," << g.runs.size() << "," << num(f.az_vs_v0sq.slope, "%.10g") << ","
+    c << csv_field(group_name(g.label)) << "," << g.runs.size() << "," << num(f.az_vs_v0sq.slope, "%.10g") << ","
       << num(f.az_vs_v0sq.intercept, "%.10g") << "," << num(f.az_vs_v0sq.r2, "%.10g") << ","
       << num(f.shape_factor_st, "%.10g") << "," << num(f.shape_factor_s, "%.10g") << "," << num(f.z_star_theory, "%.10g")
       << "," << num(f.rmse_z_star, "%.10g") << "\n";
@@ -357,10 +371,11 @@ void write_report_files(AnalyzeReport& r) {
         os << "," << k << "_" << q;
       }
     }
-    os << "\n";
+    os << ",band_t_star_lo[s],band_t_star_hi[s],band_kappa_lo[-],band_kappa_hi[-]\n";
     for (std::size_t i = 0; i < n; ++i) {
       const PeakResult& p = r.peaks[i];
-      os << run_name(p.source) << "," << r.groups_of[i] << "," << p.source << "," << num(p.contact.t, "%.10g") << ","
+      os << csv_field(run_name(p.source)) << "," << csv_field(r.groups_of[i]) << "," << csv_field(p.source) << ","
+         << num(p.contact.t, "%.10g") << ","
          << num(p.contact.v_z0, "%.10g");
       for (const PeakState* s : {&p.raw, &p.smoothed}) {
         for (double v : {s->a_zmax, s->t_star, s->z_star, s->vz_star, s->kappa, s->theta, s->vx,
@@ -368,6 +383,7 @@ void write_report_files(AnalyzeReport& r) {
           os << "," << num(v, "%.10g");
         }
       }
+      for (double v : {p.band.t_star_lo, p.band.t_star_hi, p.band.kappa_lo, p.band.kappa_hi}) os << "," << num(v, "%.10g");
       os << "\n";
     }
     write_text(at("peaks.csv"), os.str(), r.files);
@@ -380,7 +396,7 @@ void write_report_files(AnalyzeReport& r) {
       if (!g.fitted) continue;
       const SeriesFits& f = g.fits;
       auto row = [&](const char* name, const LinearFit& lf) {
-        fits << g.label << "," << name << "," << num(lf.slope, "%.10g") << "," << num(lf.intercept, "%.10g") << ","
+        fits << csv_field(g.label) << "," << name << "," << num(lf.slope, "%.10g") << "," << num(lf.intercept, "%.10g") << ","
              << num(lf.r2, "%.10g") << "," << num(lf.rmse, "%.10g") << "," << lf.n << "\n";
       };
       row("a_zmax_vs_v0sq", f.az_vs_v0sq);
@@ -392,7 +408,7 @@ void write_report_files(AnalyzeReport& r) {
           {"shape_factor_S", {f.shape_factor_s, "(kg/m)^-1/2"}}, {"z_star_theory", {f.z_star_theory, "m"}},
           {"rmse_z_star", {f.rmse_z_star, "m"}}, {"rmse_t_star", {f.rmse_t_star, "s"}},
           {"rmse_vz_star", {f.rmse_vz_star, "m/s"}}, {"rmse_kappa", {f.rmse_kappa, "-"}}};
-      for (const auto& [name, v] : values) summary << g.label << "," << name << "," << num(v.first, "%.10g") << "," << v.second << "\n";
+      for (const auto& [name, v] : values) summary << csv_field(g.label) << "," << name << "," << num(v.first, "%.10g") << "," << v.second << "\n";
     }
     if (r.pile_up.present) {
       const PileUpStudy& p = r.pile_up;
@@ -425,7 +441,7 @@ void write_report_files(AnalyzeReport& r) {
       const double nan = std::nan("");
       const RunTheory t = r.theory[i].value_or(RunTheory());
       const bool has = r.theory[i].has_value();
-      os << run_name(r.peaks[i].source) << "," << r.groups_of[i];
+      os << csv_field(run_name(r.peaks[i].source)) << "," << csv_field(r.groups_of[i]);
       for (double v : {r.peaks[i].contact.v_z0, s.z_star, zt[i], s.t_star, tt[i], s.vz_star, vt[i], s.kappa,
                        velocity_ratio_at_peak, has ? rad_to_deg(t.beta_bar) : nan, has ? t.gamma_fit : nan, s.a_zmax,
                        has ? t.a_zmax : nan, has ? t.t_star : nan, has ? t.z_star : nan, has ? t.gravity.a_zmax : nan,
@@ -475,8 +491,9 @@ void write_report_files(AnalyzeReport& r) {
     const auto left = PlotSpec::Legend::top_left, right = PlotSpec::Legend::top_right;
     PlotSpec f3b = spec("Fig. 3b: a#dz,max#u against v#dz0#u#u2#d", "v#dz0#u#u2#d [m#u2#d/s#u2#d]",
                         "a#dz,max#u [m/s#u2#d]", left, 0.05);
-    PlotSpec f4a = spec("Fig. 4a: t* against 1/v#dz0#u", "1/v#dz0#u [s/m]", "t* [s]", left, 0.05);
-    PlotSpec f4b = spec("Fig. 4b: z* against v#dz0#u", "v#dz0#u [m/s]", "z* [m]", right, 0.5);
+    // t* in ms and z* in mm: in s and m PLplot labels the axis "(x10#u-3#d)".
+    PlotSpec f4a = spec("Fig. 4a: t* against 1/v#dz0#u", "1/v#dz0#u [s/m]", "t* [ms]", left, 0.05);
+    PlotSpec f4b = spec("Fig. 4b: z* against v#dz0#u", "v#dz0#u [m/s]", "z* [mm]", right, 0.5);
     PlotSpec f4c = spec("Fig. 4c: v#dz#u* against v#dz0#u", "v#dz0#u [m/s]", "v#dz#u* [m/s]", left, 0.05);
     PlotSpec f4d = spec("Fig. 4d: #gk = v#dz#u*/v#dz0#u against v#dz0#u", "v#dz0#u [m/s]", "#gk [-]", right, 0.6);
     int colour = 0;
@@ -495,8 +512,8 @@ void write_report_files(AnalyzeReport& r) {
         v0sq.push_back(v * v);
         inv.push_back(1 / v);
         az.push_back(s.a_zmax);
-        ts.push_back(s.t_star);
-        zs.push_back(s.z_star);
+        ts.push_back(1e3 * s.t_star);
+        zs.push_back(1e3 * s.z_star);
         vs.push_back(s.vz_star);
         kap.push_back(s.kappa);
       }
@@ -512,12 +529,12 @@ void write_report_files(AnalyzeReport& r) {
                                       num(f.shape_factor_st, "%.4g") + " kg/m",
                                   c));
       f4a.series.push_back(scatter(inv, ts, who + "runs", c));
-      f4a.series.push_back(styled(curve(0.0, 1.05 / vmin, [&](double x) { return 16.0 / 15.0 * f.z_star_theory * x; }),
-                                  who + "eq (4) with S#dT#u: " + num(16.0 / 15.0 * f.z_star_theory, "%.4g") + "/v#dz0#u",
+      f4a.series.push_back(styled(curve(0.0, 1.05 / vmin, [&](double x) { return 1e3 * 16.0 / 15.0 * f.z_star_theory * x; }),
+                                  who + "eq (4) with S#dT#u: " + num(1e3 * 16.0 / 15.0 * f.z_star_theory, "%.4g") + "/v#dz0#u",
                                   c, PlotSeries::Style::dashed));
       f4b.series.push_back(scatter(v0, zs, who + "runs", c));
-      f4b.series.push_back(styled(curve(0.0, 1.05 * vmax_all, [&](double) { return f.z_star_theory; }),
-                                  who + "eq (3) with S#dT#u: " + num(f.z_star_theory, "%.4g") + " m", c,
+      f4b.series.push_back(styled(curve(0.0, 1.05 * vmax_all, [&](double) { return 1e3 * f.z_star_theory; }),
+                                  who + "eq (3) with S#dT#u: " + num(1e3 * f.z_star_theory, "%.4g") + " mm", c,
                                   PlotSeries::Style::dashed));
       f4c.series.push_back(scatter(v0, vs, who + "runs", c));
       f4d.series.push_back(scatter(v0, kap, who + "runs", c));
@@ -543,9 +560,9 @@ void write_report_files(AnalyzeReport& r) {
         const std::string lbl = who + "momentum theory with gravity, #gg = " + num(gamma, "%.4g");
         f3b.series.push_back(styled(line([](double v) { return v * v; }, [](const GravityPeak& p) { return p.a_zmax; }),
                                     lbl, ct, PlotSeries::Style::dashed));
-        f4a.series.push_back(styled(line([](double v) { return 1 / v; }, [](const GravityPeak& p) { return p.t_star; }),
+        f4a.series.push_back(styled(line([](double v) { return 1 / v; }, [](const GravityPeak& p) { return 1e3 * p.t_star; }),
                                     lbl, ct));
-        f4b.series.push_back(styled(line([](double v) { return v; }, [](const GravityPeak& p) { return p.z_star; }), lbl, ct));
+        f4b.series.push_back(styled(line([](double v) { return v; }, [](const GravityPeak& p) { return 1e3 * p.z_star; }), lbl, ct));
         f4c.series.push_back(styled(line([](double v) { return v; }, [](const GravityPeak& p) { return p.vz_star; }), lbl, ct));
         f4d.series.push_back(styled(line([](double v) { return v; }, [](const GravityPeak& p) { return p.kappa; }), lbl, ct));
       }
@@ -610,10 +627,10 @@ void write_report_files(AnalyzeReport& r) {
       az.push_back(s.a_zmax);
       az_th.push_back(t.a_zmax);
       kap.push_back(s.kappa);
-      ts.push_back(s.t_star);
-      ts_th.push_back(t.t_star);
-      zs.push_back(s.z_star);
-      zs_th.push_back(t.z_star);
+      ts.push_back(1e3 * s.t_star);  // ms and mm, as in Fig. 4
+      ts_th.push_back(1e3 * t.t_star);
+      zs.push_back(1e3 * s.z_star);
+      zs_th.push_back(1e3 * t.z_star);
       if (std::abs(r.wedges[i]->beta_left - r.wedges[i]->beta_right) < 1e-9) {
         sym_beta.push_back(rad_to_deg(t.beta_bar));
         sym_gamma.push_back(t.gamma_bar);
@@ -670,8 +687,8 @@ void write_report_files(AnalyzeReport& r) {
     fig15("fig15a_azmax_vs_beta_bar.png", "Fig. 15a: a#dz,max#u against #gb#davg#u", "a#dz,max#u [m/s#u2#d]", az, &az_th,
           "eq (17a), the paper's #gg#davg#u fit", 0);
     fig15("fig15b_kappa_vs_beta_bar.png", "Fig. 15b: #gk against #gb#davg#u", "#gk [-]", kap, nullptr, "5/6", velocity_ratio_at_peak);
-    fig15("fig15c_tstar_vs_beta_bar.png", "Fig. 15c: t* against #gb#davg#u", "t* [s]", ts, &ts_th, "eq (17d)", 0);
-    fig15("fig15d_zstar_vs_beta_bar.png", "Fig. 15d: z* against #gb#davg#u", "z* [m]", zs, &zs_th, "eq (17b)", 0);
+    fig15("fig15c_tstar_vs_beta_bar.png", "Fig. 15c: t* against #gb#davg#u", "t* [ms]", ts, &ts_th, "eq (17d)", 0);
+    fig15("fig15d_zstar_vs_beta_bar.png", "Fig. 15d: z* against #gb#davg#u", "z* [mm]", zs, &zs_th, "eq (17b)", 0);
   }
 }
 

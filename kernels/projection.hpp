@@ -137,41 +137,99 @@ inline Real max_courant(const GridMetric& metric, const IndexBox& cells, const F
   return co;
 }
 
-// Largest cell speed as a fraction of the speed limit of the cell's fluid: air_limit where
-// alpha < 0.5, water_limit elsewhere (a limit of 0: that fluid is not watched). The speed is
-// |u| with each component the larger of the cell's two faces, in the inertial frame (the stored
-// face velocities are absolute): the Mach-number guard of docs/bodies.md, section 5 ("The
-// divergence guard"). Also where: the cell's indices (with ghosts).
-struct SpeedRatio {
-  Real ratio = 0;
-  int cell[3] = {0, 0, 0};
+// Largest cell speed of each fluid, air where alpha < 0.5 and water elsewhere, and where (cell
+// indices with ghosts): the Mach-number guard of docs/bodies.md, section 5 ("The divergence
+// guard"). One pass serves both the guard's stop and its warning. The speed is |u| with each
+// component the larger of the cell's two faces, in the inertial frame (the stored face
+// velocities are absolute). A fluid with no cell has speed 0.
+struct PhaseSpeeds {
+  Real air = 0, water = 0;
+  int air_cell[3] = {0, 0, 0}, water_cell[3] = {0, 0, 0};
 };
-inline SpeedRatio max_speed_ratio(const IndexBox& cells, const FaceField& u, const CellField& alpha, Real air_limit,
-                                  Real water_limit, int is_2d) {
+
+// The reduction's value and reducer (Kokkos' reducer concept, as its MinMax): the two maxima
+// with their cells' flat indices, in one pass. Kokkos 3.4's combined reducers (two MaxLoc in one
+// parallel_reduce) do not compile for CUDA 13.
+struct PhaseMaxima {
+  Real air, water;
+  long air_loc, water_loc;
+  KOKKOS_INLINE_FUNCTION void operator=(const PhaseMaxima& o) {
+    air = o.air;
+    water = o.water;
+    air_loc = o.air_loc;
+    water_loc = o.water_loc;
+  }
+  KOKKOS_INLINE_FUNCTION void operator=(const volatile PhaseMaxima& o) volatile {
+    air = o.air;
+    water = o.water;
+    air_loc = o.air_loc;
+    water_loc = o.water_loc;
+  }
+};
+struct PhaseMaximaReducer {
+  using reducer = PhaseMaximaReducer;
+  using value_type = PhaseMaxima;
+  using result_view_type = Kokkos::View<value_type, Kokkos::HostSpace, Kokkos::MemoryUnmanaged>;
+  KOKKOS_INLINE_FUNCTION explicit PhaseMaximaReducer(value_type& v) : value_(&v) {}
+  // Kokkos 3 joins plain values on the host and volatile ones in a GPU's shared memory.
+  template <class Dest, class Src>
+  KOKKOS_INLINE_FUNCTION static void merge(Dest& dest, const Src& src) {
+    if (src.air > dest.air) {
+      dest.air = src.air;
+      dest.air_loc = src.air_loc;
+    }
+    if (src.water > dest.water) {
+      dest.water = src.water;
+      dest.water_loc = src.water_loc;
+    }
+  }
+  KOKKOS_INLINE_FUNCTION void join(value_type& dest, const value_type& src) const { merge(dest, src); }
+  KOKKOS_INLINE_FUNCTION void join(volatile value_type& dest, const volatile value_type& src) const { merge(dest, src); }
+  KOKKOS_INLINE_FUNCTION void init(value_type& v) const {
+    v.air = v.water = 0;  // speeds are >= 0: 0 is the identity, and "no cell" stays 0
+    v.air_loc = v.water_loc = -1;
+  }
+  KOKKOS_INLINE_FUNCTION value_type& reference() const { return *value_.data(); }
+  KOKKOS_INLINE_FUNCTION result_view_type view() const { return value_; }
+  KOKKOS_INLINE_FUNCTION bool references_scalar() const { return true; }
+
+ private:
+  result_view_type value_;
+};
+
+inline PhaseSpeeds max_phase_speeds(const IndexBox& cells, const FaceField& u, const CellField& alpha, int is_2d) {
   const View3 ux = u.x, uy = u.y, uz = u.z;
-  const Real inv_air = air_limit > 0 ? 1 / air_limit : Real(0), inv_water = water_limit > 0 ? 1 / water_limit : Real(0);
   const long n1 = alpha.extent(1), n2 = alpha.extent(2);
-  using Reducer = Kokkos::MaxLoc<Real, long>;
-  Reducer::value_type best;
+  PhaseMaxima m;
   Kokkos::parallel_reduce(
-      "diagnostics::speed_ratio", policy(cells),
-      KOKKOS_LAMBDA(int i, int j, int k, Reducer::value_type& acc) {
+      "diagnostics::phase_speeds", policy(cells),
+      KOKKOS_LAMBDA(int i, int j, int k, PhaseMaxima& acc) {
         const Real vx = kmath::fmax(kmath::abs(ux(i, j, k)), kmath::abs(ux(i + 1, j, k)));
         const Real vy = is_2d ? Real(0) : kmath::fmax(kmath::abs(uy(i, j, k)), kmath::abs(uy(i, j + 1, k)));
         const Real vz = kmath::fmax(kmath::abs(uz(i, j, k)), kmath::abs(uz(i, j, k + 1)));
-        const Real v = kmath::sqrt(vx * vx + vy * vy + vz * vz) * (alpha(i, j, k) < 0.5 ? inv_air : inv_water);
-        if (v > acc.val) {
-          acc.val = v;
-          acc.loc = (i * n1 + j) * n2 + k;
+        const Real v = kmath::sqrt(vx * vx + vy * vy + vz * vz);
+        const long at = (i * n1 + j) * n2 + k;
+        if (alpha(i, j, k) < 0.5) {
+          if (v > acc.air) {
+            acc.air = v;
+            acc.air_loc = at;
+          }
+        } else if (v > acc.water) {
+          acc.water = v;
+          acc.water_loc = at;
         }
       },
-      Reducer(best));
-  SpeedRatio r;
-  if (!(best.val > 0)) return r;
-  r.ratio = best.val;
-  r.cell[0] = static_cast<int>(best.loc / (n1 * n2));
-  r.cell[1] = static_cast<int>(best.loc / n2 % n1);
-  r.cell[2] = static_cast<int>(best.loc % n2);
+      PhaseMaximaReducer(m));
+  PhaseSpeeds r;
+  auto unpack = [&](Real speed, long loc, Real& out, int* cell) {
+    if (!(speed > 0) || loc < 0) return;
+    out = speed;
+    cell[0] = static_cast<int>(loc / (n1 * n2));
+    cell[1] = static_cast<int>(loc / n2 % n1);
+    cell[2] = static_cast<int>(loc % n2);
+  };
+  unpack(m.air, m.air_loc, r.air, r.air_cell);
+  unpack(m.water, m.water_loc, r.water, r.water_cell);
   return r;
 }
 

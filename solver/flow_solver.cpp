@@ -168,23 +168,22 @@ double FlowSolver::max_courant(double dt, bool water_only) const {
                               water_only ? f_.alpha : CellField(), 0.5);
 }
 
-FlowSolver::SpeedCheck FlowSolver::check_speed(double air_limit, double water_limit) const {
-  SpeedCheck sc;
-  const kernels::SpeedRatio r = kernels::max_speed_ratio(grid_.range(Range::interior), f_.velocity, f_.alpha, air_limit,
-                                                         water_limit, grid_.is_2d() ? 1 : 0);
-  sc.ratio = r.ratio;
-  if (sc.ratio <= 1) return sc;
-  // Passed (once, at the end of a run): that cell's fluid and centre.
-  const auto alpha = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(),
-                                                         Kokkos::subview(f_.alpha, r.cell[0], r.cell[1], r.cell[2]));
-  sc.air = alpha() < 0.5;
-  sc.limit = sc.air ? air_limit : water_limit;
-  sc.speed = sc.ratio * sc.limit;
-  for (int d = 0; d < 3; ++d) {
-    const int n = r.cell[d] - Grid::ghosts;
-    sc.position[d] = 0.5 * (grid_.nodes(d)[n] + grid_.nodes(d)[n + 1]);
-  }
-  return sc;
+FlowSolver::SpeedMaxima FlowSolver::max_speeds() const {
+  const kernels::PhaseSpeeds k =
+      kernels::max_phase_speeds(grid_.range(Range::interior), f_.velocity, f_.alpha, grid_.is_2d() ? 1 : 0);
+  SpeedMaxima m;
+  m.air = k.air;
+  m.water = k.water;
+  auto centre = [&](double speed, const int* cell, double* position) {
+    if (!(speed > 0)) return;  // no cell of that fluid: no position
+    for (int d = 0; d < 3; ++d) {
+      const int n = cell[d] - Grid::ghosts;
+      position[d] = 0.5 * (grid_.nodes(d)[n] + grid_.nodes(d)[n + 1]);
+    }
+  };
+  centre(m.air, k.air_cell, m.air_position);
+  centre(m.water, k.water_cell, m.water_position);
+  return m;
 }
 
 StepStats FlowSolver::step(double dt, double dt_previous, bool first) {

@@ -122,15 +122,13 @@ class FlowSolver {
   // this order, are the members below.
   StepStats step(double dt, double dt_previous, bool first);
   double max_courant(double dt, bool water_only = false) const;  // water_only: cells with alpha >= 0.5
-  // The fastest cell against the speed limits of its fluid (air where alpha < 0.5; a limit of 0
-  // is not watched): the Mach-number guard (docs/bodies.md, section 5). ratio > 1 when a limit is
-  // passed; then speed, limit, air and the cell's centre in grid coordinates say where.
-  struct SpeedCheck {
-    double ratio = 0, speed = 0, limit = 0;
-    double position[3] = {0, 0, 0};
-    bool air = true;
+  // The fastest cell of each fluid (air where alpha < 0.5), its speed and its centre in grid
+  // coordinates: the Mach-number guard (docs/bodies.md, section 5), one reduction per step.
+  struct SpeedMaxima {
+    double air = 0, water = 0;
+    double air_position[3] = {0, 0, 0}, water_position[3] = {0, 0, 0};
   };
-  SpeedCheck check_speed(double air_limit, double water_limit) const;
+  SpeedMaxima max_speeds() const;
   // Pressure plus viscous loads on the body, with the body moving as `frame` says; the viscous
   // part alone into *viscous when given.
   kernels::BodyLoads loads(const Frame& frame, kernels::BodyLoads* viscous = nullptr) const;

@@ -108,43 +108,45 @@ GuardLimits Simulation::guard_limits() const {
   return g;
 }
 
-std::string Simulation::speed_cause() const {
+std::string Simulation::speed_cause(const FlowSolver::SpeedMaxima& m) const {
   const SolverControl& sc = case_.solver;
-  if (sc.max_air_speed <= 0 && sc.max_water_speed <= 0) return "";
-  const FlowSolver::SpeedCheck c = flow_->check_speed(sc.max_air_speed, sc.max_water_speed);
-  if (c.ratio <= 1 || !std::isfinite(c.speed)) return "";  // a non-finite field is reported as such
+  // A non-finite field is reported as such (non_finite_field), not here.
+  const bool air = sc.max_air_speed > 0 && m.air > sc.max_air_speed && std::isfinite(m.air);
+  const bool water = sc.max_water_speed > 0 && m.water > sc.max_water_speed && std::isfinite(m.water);
+  if (!air && !water) return "";
+  const double speed = air ? m.air : m.water, limit = air ? sc.max_air_speed : sc.max_water_speed;
+  const double* at = air ? m.air_position : m.water_position;
   std::ostringstream why;
-  why << "Mach number: the " << (c.air ? "air" : "water") << " moves at " << c.speed << " m/s in the cell at ("
-      << c.position[0] << ", " << c.position[1] << ", " << c.position[2] << ") m of the grid, above [solver] "
-      << (c.air ? "max_air_speed" : "max_water_speed") << " = " << c.limit
-      << " m/s (" << (c.air ? "Mach 3" : "Mach 0.3") << " with the defaults): most likely a numerical runaway, "
+  why << "Mach number: the " << (air ? "air" : "water") << " moves at " << speed << " m/s in the cell at (" << at[0]
+      << ", " << at[1] << ", " << at[2] << ") m of the grid, above [solver] "
+      << (air ? "max_air_speed" : "max_water_speed") << " = " << limit
+      << " m/s (" << (air ? "Mach 3" : "Mach 0.3") << " with the defaults): most likely a numerical runaway, "
          "most often in cut cells a small fraction of a cell thick or in cells stretched far from square there; "
          "refine or even out the cells around that point, or raise the limit if the speed is real";
   return why.str();
 }
 
-void Simulation::warn_air_speed(std::ostream& log, bool last) {
+void Simulation::warn_air_speed(std::ostream& log, const FlowSolver::SpeedMaxima& m, bool last) {
   const double limit = case_.solver.warn_air_speed;
   if (limit <= 0) return;
-  const FlowSolver::SpeedCheck c = flow_->check_speed(limit, 0);
   AirSpell& a = air_spell_;
-  const bool above = c.ratio > 1 && std::isfinite(c.speed);
+  const bool above = m.air > limit && std::isfinite(m.air);
   if (above) {
     if (!a.above) {
       a = AirSpell();
       a.above = true;
       a.first_step = step_;
-      log << "  warning: step " << step_ << ", t = " << time_ << " s: the air moves at " << c.speed
-          << " m/s at (" << c.position[0] << ", " << c.position[1] << ", " << c.position[2]
+      log << "  warning: step " << step_ << ", t = " << time_ << " s: the air moves at " << m.air
+          << " m/s at (" << m.air_position[0] << ", " << m.air_position[1] << ", " << m.air_position[2]
           << ") m of the grid, above warn_air_speed = " << limit
           << " m/s (Mach 0.3): an incompressible model is rough there (air squeezed between the body and the water "
              "goes this fast in it; a numerical runaway keeps growing and is stopped at max_air_speed)\n";
     }
     ++a.steps;
-    if (c.speed > a.peak) {
-      a.peak = c.speed;
+    if (m.air > a.peak) {
+      a.peak = m.air;
       a.peak_step = step_;
-      for (int d = 0; d < 3; ++d) a.position[d] = c.position[d];
+      for (int d = 0; d < 3; ++d) a.position[d] = m.air_position[d];
     }
   }
   if (a.above && (!above || last)) {
@@ -515,6 +517,8 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
   const double t_eps = 1e-12 * tc.end;
   // [time] end_at_depth: the body's lowest point that far below the water ends the run.
   const auto deep_enough = [&] { return tc.end_at_depth && body_ && body_->lowest_point_height() <= -*tc.end_at_depth; };
+  const SolverControl& limits = case_.solver;
+  const bool watch_speeds = limits.max_air_speed > 0 || limits.max_water_speed > 0 || limits.warn_air_speed > 0;
   while (time_ < tc.end - t_eps && (tc.max_steps == 0 || step_ < tc.max_steps) && !deep_enough()) {
     if (step_ > 0) dt = next_dt(dt);
     dt = std::min(dt, tc.end - time_);
@@ -530,7 +534,8 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
     // symptom's streak is kept, written, and then stops the run.
     std::string cause = guard.check(guard_sample(st, dt, t_new));
     loop_.guard = guard.state();
-    if (cause.empty()) cause = speed_cause();
+    const FlowSolver::SpeedMaxima speeds = watch_speeds ? flow_->max_speeds() : FlowSolver::SpeedMaxima();
+    if (cause.empty()) cause = speed_cause(speeds);
     const std::string bad = non_finite_field(grid_, fields_);
     std::ostringstream state;
     if (!bad.empty())
@@ -565,7 +570,7 @@ void Simulation::run(const std::string& run_dir, std::ostream& log, const Observ
       history->append(history_row(st, dt, volume));
     }
     track_peak(st);
-    warn_air_speed(log, !(time_ < tc.end - t_eps) || (tc.max_steps > 0 && step_ >= tc.max_steps) || deep_enough());
+    warn_air_speed(log, speeds, !(time_ < tc.end - t_eps) || (tc.max_steps > 0 && step_ >= tc.max_steps) || deep_enough());
     if (!cause.empty()) {
       // The step is finite: its fields are the last good ones, written (with a checkpoint of
       // them) before the stop.

@@ -78,18 +78,18 @@ class Simulation {
   void write_checkpoint_file(const std::string& run_dir, const History* history, const SnapshotWriter* snapshots) const;
   double next_dt(double dt) const;
   GuardLimits guard_limits() const;
-  // The guard's view of the step just computed (step_ + 1, ending at t_new).
   // The Mach-number guard's cause, or an empty string (docs/bodies.md, section 5).
-  std::string speed_cause() const;
+  std::string speed_cause(const FlowSolver::SpeedMaxima& speeds) const;
   // The air's warning of the Mach-number guard: a line when the air first passes warn_air_speed
   // in a spell of steps above it, and one with the spell's largest speed when it falls back.
-  void warn_air_speed(std::ostream& log, bool last);
+  void warn_air_speed(std::ostream& log, const FlowSolver::SpeedMaxima& speeds, bool last);
   struct AirSpell {
     bool above = false;
     long first_step = 0, steps = 0, peak_step = 0;
     double peak = 0;
     double position[3] = {0, 0, 0};
   } air_spell_;
+  // The guard's view of the step just computed (step_ + 1, ending at t_new).
   GuardSample guard_sample(const StepStats& st, double dt, double t_new) const;
   // One row of the time history (all its columns: name, unit, value), after step_ at time_.
   HistoryRow history_row(const StepStats& st, double dt, double volume) const;

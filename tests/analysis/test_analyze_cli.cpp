@@ -19,6 +19,7 @@
 #include "analysis/report.hpp"
 #include "analysis/theory.hpp"
 #include "synthetic_history.hpp"
+#include "tests/unit/study_checks.hpp"
 
 using namespace plunge::analysis;
 using plunge::analysis::testing::SyntheticWedge;
@@ -384,6 +385,25 @@ std::string write_run(const ScratchDir& dir, const std::string& name, const Synt
   write_history_csv(make_history(w), run + "/history.csv");
   return run;
 }
+
+// The options of the study tests: raw peaks (the synthetic runs are noise-free), no plots.
+AnalyzeOptions study_options(const ScratchDir& dir) {
+  AnalyzeOptions o;
+  o.fit_raw_peaks = true;
+  o.plots = false;
+  o.out_dir = dir / "out";
+  return o;
+}
+
+// One synthetic wedge run in group `group`, its deadrise angles beta_left and beta_right [deg].
+void add_wedge_run(AnalyzeOptions& o, const ScratchDir& dir, const std::string& name, const SyntheticWedge& w,
+                   const std::string& group, double beta_left, double beta_right) {
+  o.runs.push_back(write_run(dir, name, w));
+  RunSetup s;
+  s.group = group;
+  s.wedge = WedgeSetup{deg_to_rad(beta_left), deg_to_rad(beta_right), w.mass, 0.0, 0.0, false};
+  o.setups.push_back(s);
+}
 }  // namespace
 
 TEST(AnalyzeStudy, GroupsAreFittedApart) {
@@ -391,21 +411,15 @@ TEST(AnalyzeStudy, GroupsAreFittedApart) {
   // each fit recovering its own S_T = M tan^2(beta)/gamma^2 from raw peaks (sampling error
   // 1e-3, as in RecoversShapeFactorOfSyntheticRuns), and Table 2 written with a row each.
   ScratchDir dir("analyze_groups");
-  AnalyzeOptions o;
-  o.fit_raw_peaks = true;
-  o.plots = false;
-  o.out_dir = dir / "out";
+  AnalyzeOptions o = study_options(dir);
   for (double mass : {4.6842, 9.3684})
     for (double v0 : {2.0, 4.0, 6.0}) {
       SyntheticWedge w;
       w.mass = mass;
       w.v0 = v0;
       w.with_ax = false;
-      o.runs.push_back(write_run(dir, "m" + std::to_string(int(mass)) + "_v" + std::to_string(int(v0)), w));
-      RunSetup s;
-      s.group = "mass=" + std::to_string(mass);
-      s.wedge = WedgeSetup{deg_to_rad(w.beta_deg), deg_to_rad(w.beta_deg), mass, 0.0, 0.0, false};
-      o.setups.push_back(s);
+      add_wedge_run(o, dir, "m" + std::to_string(int(mass)) + "_v" + std::to_string(int(v0)), w,
+                    "mass=" + std::to_string(mass), w.beta_deg, w.beta_deg);
     }
   AnalyzeReport r = analyze_runs(o);
   ASSERT_EQ(r.groups.size(), 2u);
@@ -434,10 +448,7 @@ TEST(AnalyzeStudy, PileUpOfTheoryRunsIsThePapersFitAndTheLowessBiasIsMeasured) {
   // record's length, since the span is a fraction of its samples: 1.8 to 3.3% on these runs'
   // default 12 ms (5 t*).
   ScratchDir dir("analyze_pile_up");
-  AnalyzeOptions o;
-  o.fit_raw_peaks = true;
-  o.plots = false;
-  o.out_dir = dir / "out";
+  AnalyzeOptions o = study_options(dir);
   const double pairs[3][2] = {{20, 20}, {15, 25}, {10, 30}};
   for (const auto& p : pairs) {
     const double bb = average_deadrise(deg_to_rad(p[0]), deg_to_rad(p[1]));
@@ -446,11 +457,7 @@ TEST(AnalyzeStudy, PileUpOfTheoryRunsIsThePapersFitAndTheLowessBiasIsMeasured) {
     w.gamma = paper_pile_up_fit(bb);
     w.with_ax = false;
     w.t_end = w.t_contact + 2.5 * time_at_peak(bb, w.gamma, w.mass, w.v0);
-    o.runs.push_back(write_run(dir, "b" + std::to_string(int(p[0])), w));
-    RunSetup s;
-    s.group = "beta_left_deg=" + std::to_string(int(p[0]));
-    s.wedge = WedgeSetup{deg_to_rad(p[0]), deg_to_rad(p[1]), w.mass, 0.0, 0.0, false};
-    o.setups.push_back(s);
+    add_wedge_run(o, dir, "b" + std::to_string(int(p[0])), w, "beta_left_deg=" + std::to_string(int(p[0])), p[0], p[1]);
   }
   const AnalyzeReport r = analyze_runs(o);
   ASSERT_TRUE(r.pile_up.present);
@@ -472,4 +479,30 @@ TEST(AnalyzeStudy, PileUpOfTheoryRunsIsThePapersFitAndTheLowessBiasIsMeasured) {
   const AnalyzeReport single = analyze_runs(one);  // one wedge run: compared with theory, no fits
   EXPECT_FALSE(single.groups[0].fitted);
   EXPECT_NE(format_report(single).find("momentum theory beside the wedge runs"), std::string::npos);
+}
+
+TEST(AnalyzeStudy, NamesWithCommasAreQuotedInTheTables) {
+  // A sweep over two keys names its points "k1=v1,k2=v2", and its groups too: the tables quote
+  // such fields (RFC 4180), so every column stays where its header says (the long asymmetric
+  // study's tables had run and group spill over four columns).
+  ScratchDir dir("analyze_commas");
+  AnalyzeOptions o = study_options(dir);
+  for (double v0 : {2.0, 4.0}) {
+    SyntheticWedge w;
+    w.v0 = v0;
+    w.with_ax = false;
+    add_wedge_run(o, dir, "deadrise_deg=30,v0=" + std::to_string(int(v0)), w, "deadrise_deg=30,mass=4.6842", 30, 30);
+  }
+  AnalyzeReport r = analyze_runs(o);
+  write_report_files(r);
+  for (const char* table : {"peaks.csv", "theory.csv"}) {
+    const plunge::testing::CsvTable t = plunge::testing::read_csv(fs::path(o.out_dir) / table);
+    ASSERT_EQ(t.rows, 2u) << table;
+    EXPECT_EQ(t.text("run", 1), "deadrise_deg=30,v0=4") << table;
+    EXPECT_EQ(t.text("group", 1), "deadrise_deg=30,mass=4.6842") << table;
+    EXPECT_NEAR(t.number("v_z0[m/s]", 1), 4.0, 1e-3) << table;
+  }
+  const plunge::testing::CsvTable fits = plunge::testing::read_csv(fs::path(o.out_dir) / "fits.csv");
+  EXPECT_EQ(fits.text("group", 0), "deadrise_deg=30,mass=4.6842");
+  EXPECT_EQ(fits.text("fit", 0), "a_zmax_vs_v0sq");
 }

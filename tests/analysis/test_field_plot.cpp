@@ -3,11 +3,11 @@
 // /cells/<name> as [nz][ny][nx], the grid's pose in root attributes.
 #include "analysis/field_plot.hpp"
 #include "analysis/plots.hpp"
+#include "../unit/cli_helpers.hpp"
 
 #include <gtest/gtest.h>
 
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -19,19 +19,10 @@
 #include <vector>
 
 using namespace plunge::analysis;
+using plunge::testing::Scratch;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& tag)
-      : path(fs::temp_directory_path() / ("plunge_field_plot_" + tag + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
 
 void write_doubles(hid_t parent, const char* name, const std::vector<hsize_t>& dims, const std::vector<double>& v) {
   const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
@@ -152,7 +143,7 @@ std::string refusal(const std::function<void()>& f) {
 
 TEST(FieldPlot, WritesPngOfMirroredHalfDomain) {
   if (!png_plots_available()) GTEST_SKIP() << "PLplot has no pngcairo device";
-  TempDir dir("png");
+  Scratch dir("field_plot_png");
   const fs::path snap = dir.path / "snap_000253.h5", png = dir.path / "field.png";
   write_snapshot(snap, {});
   write_field_png(snap.string(), whole_wedge(), png.string());
@@ -163,7 +154,7 @@ TEST(FieldPlot, WritesPngOfPitchedGrid) {
   // A grid pitched by 10 degrees about y: its lines are no longer parallel to the axes, so the
   // cells are drawn one by one on the curvilinear grid of mapped centres.
   if (!png_plots_available()) GTEST_SKIP() << "PLplot has no pngcairo device";
-  TempDir dir("pitched");
+  Scratch dir("field_plot_pitched");
   const fs::path snap = dir.path / "snap.h5", png = dir.path / "field.png";
   SyntheticSnapshot o;
   const double half = 0.5 * 10.0 * M_PI / 180.0;
@@ -177,7 +168,7 @@ TEST(FieldPlot, WritesPngOfPitchedGrid) {
 }
 
 TEST(FieldPlot, MissingFileIsRefusedByName) {
-  TempDir dir("missing");
+  Scratch dir("field_plot_missing");
   const std::string snap = (dir.path / "snap_000999.h5").string();
   const std::string what = refusal([&] { write_field_png(snap, whole_wedge(), (dir.path / "x.png").string()); });
   EXPECT_NE(what.find(snap), std::string::npos) << what;
@@ -185,7 +176,7 @@ TEST(FieldPlot, MissingFileIsRefusedByName) {
 }
 
 TEST(FieldPlot, ThreeDSnapshotIsRefusedByName) {
-  TempDir dir("three_d");
+  Scratch dir("field_plot_three_d");
   const fs::path snap = dir.path / "snap_3d.h5";
   SyntheticSnapshot o;
   o.ny = 3;
@@ -198,7 +189,7 @@ TEST(FieldPlot, ThreeDSnapshotIsRefusedByName) {
 }
 
 TEST(FieldPlot, MissingDatasetAndEmptyWindowAreRefusedByName) {
-  TempDir dir("refusals");
+  Scratch dir("field_plot_refusals");
   const fs::path no_p = dir.path / "no_p.h5", snap = dir.path / "snap.h5";
   SyntheticSnapshot o;
   o.with_pressure = false;

@@ -107,6 +107,22 @@ TEST(Peaks, SmoothedPeakOfNoisyHistory) {
   EXPECT_NEAR(p.t_from_contact.front(), w.dt - std::fmod(w.t_contact, w.dt), 1e-10);
 }
 
+TEST(Peaks, TheBandOfTheTheorysPulseIsItsOwnOnePercentBand) {
+  // Noise-free momentum theory: a / a_max = (kappa / (5/6))^2.5 ((1 - kappa) / (1/6))^0.5 (see
+  // PeakBand), which is 0.99 at kappa = 0.80138 and 0.86232 (bisection of that closed form). The
+  // band is read from the LOWESS curve, which flattens the peak by ~0.4% (SmoothedPeakOfNoisyHistory,
+  // HorizontalPeakAndDelay) and so widens it: a change of 0.1% in the curve moves an edge by
+  // 0.1% / |d(a/a_max)/dkappa| = 0.001 / 0.65 = 0.0015, hence 0.006 on each edge.
+  SyntheticWedge w;
+  const PeakResult p = extract_peaks(make_history(w));
+  EXPECT_NEAR(p.band.kappa_lo, 0.80138, 0.006);
+  EXPECT_NEAR(p.band.kappa_hi, 0.86232, 0.006);
+  EXPECT_LT(p.band.t_star_lo, p.smoothed.t_star);
+  EXPECT_GT(p.band.t_star_hi, p.smoothed.t_star);
+  EXPECT_LT(p.band.kappa_lo, p.smoothed.kappa);
+  EXPECT_GT(p.band.kappa_hi, p.smoothed.kappa);
+}
+
 TEST(Peaks, WithoutZLowTheFileClockStartsAtContact) {
   // No z_low: t = 0 of the file is the contact. Shifting the synthetic clock so that contact
   // is at t = 0 must give the same peak as the z_low detection did (within one sample).

@@ -246,6 +246,7 @@ void projection_kernels(const solver::Grid& grid, Fields& f) {
   pressure_rhs(g, cells, f.flux, 1e3, f.b);
   max_divergence(g, cells, f.flux, f.b);
   max_courant(g, cells, f.u, 1e-3, frame, f.alpha, 0.5);
+  max_phase_speeds(cells, f.u, f.alpha, 0);
   count_non_finite(cells, f.p);
   max_abs(cells, f.p);
   max_abs_difference(cells, f.p, f.b);

@@ -43,12 +43,24 @@ inline CsvTable read_csv(const std::filesystem::path& path) {
   CsvTable t;
   std::string line;
   std::vector<std::string> names;
+  // RFC 4180 fields: a quoted one may hold commas ("deadrise_deg=20,asymmetry_deg=5", a point of a
+  // sweep over two keys) and doubled quotes. No field of analyze's tables spans lines.
   auto split = [](const std::string& l) {
-    std::vector<std::string> out;
-    std::string cell;
-    std::istringstream s(l);
-    while (std::getline(s, cell, ',')) out.push_back(cell);
-    if (!l.empty() && l.back() == ',') out.push_back("");
+    std::vector<std::string> out(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      const char ch = l[i];
+      if (quoted && ch == '"' && i + 1 < l.size() && l[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = !quoted;
+      } else if (ch == ',' && !quoted) {
+        out.emplace_back();
+      } else {
+        out.back() += ch;
+      }
+    }
     return out;
   };
   if (std::getline(in, line)) names = split(line);
