@@ -34,10 +34,13 @@ void axis_range(const std::vector<PlotSeries>& series, bool use_x, double headro
   lo = INFINITY;
   hi = -INFINITY;
   for (const auto& s : series) {
-    for (double v : use_x ? s.x : s.y) {
-      if (std::isfinite(v)) {
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
+    for (const std::vector<double>* values : {use_x ? &s.x : &s.y, use_x ? nullptr : &s.y_lo, use_x ? nullptr : &s.y_hi}) {
+      if (!values) continue;
+      for (double v : *values) {
+        if (std::isfinite(v)) {
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
       }
     }
   }
@@ -92,6 +95,7 @@ void write_png_plot(const PlotSpec& spec, const std::string& path) {
       const PLINT style = s.style == PlotSeries::Style::dashed ? 2 : 1;
       if (s.style == PlotSeries::Style::points) {
         pls->string(static_cast<PLINT>(n), s.x.data(), s.y.data(), point_glyph);
+        if (s.y_lo.size() == n && s.y_hi.size() == n) pls->erry(static_cast<PLINT>(n), s.x.data(), s.y_lo.data(), s.y_hi.data());
       } else {
         pls->lsty(style);
         pls->width(s.width);

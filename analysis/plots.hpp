@@ -13,6 +13,8 @@ struct PlotSeries {
   Style style = Style::line;
   int color = 0;      // index into a fixed palette of distinguishable colours
   double width = 2.0; // line width (lines and dashed lines)
+  // Vertical error bars from y_lo to y_hi at each x (points only; empty: none).
+  std::vector<double> y_lo, y_hi;
 };
 
 struct PlotSpec {

@@ -297,6 +297,17 @@ PlotSeries scatter(std::vector<double> x, std::vector<double> y, std::string lab
   return s;
 }
 
+// The runs' kappa with the 1% band of each smoothed peak as a bar (PeakBand): how far the peak's instant,
+// and kappa with it, can move on that signal.
+PlotSeries with_band(PlotSeries s, const AnalyzeReport& r, const std::vector<std::size_t>& runs) {
+  if (r.options.fit_raw_peaks) return s;  // the band is the smoothed peak's
+  for (std::size_t i : runs) {
+    s.y_lo.push_back(r.peaks[i].band.kappa_lo);
+    s.y_hi.push_back(r.peaks[i].band.kappa_hi);
+  }
+  return s;
+}
+
 PlotSeries styled(PlotSeries s, std::string label, int color, PlotSeries::Style style = PlotSeries::Style::line) {
   s.label = std::move(label);
   s.color = color;
@@ -537,7 +548,7 @@ void write_report_files(AnalyzeReport& r) {
                                   who + "eq (3) with S#dT#u: " + num(1e3 * f.z_star_theory, "%.4g") + " mm", c,
                                   PlotSeries::Style::dashed));
       f4c.series.push_back(scatter(v0, vs, who + "runs", c));
-      f4d.series.push_back(scatter(v0, kap, who + "runs", c));
+      f4d.series.push_back(with_band(scatter(v0, kap, who + "runs (bars: within 1% of the peak)", c), r, g.runs));
       const std::optional<WedgeSetup>& wedge = r.wedges[g.runs.front()];
       if (wedge) {
         // Momentum theory with gravity over the group's speeds (the paper's gamma at beta_bar).
@@ -670,13 +681,15 @@ void write_report_files(AnalyzeReport& r) {
       save(spec, "fig14b_gamma_bar_vs_tan_beta_bar.png");
     }
     auto fig15 = [&](const char* name, const std::string& title, const std::string& y_label, const std::vector<double>& y,
-                     const std::vector<double>* theory, const std::string& theory_label, double constant) {
+                     const std::vector<double>* theory, const std::string& theory_label, double constant,
+                     const std::vector<std::size_t>* band_of = nullptr) {
       PlotSpec spec;
       spec.title = title;
       spec.x_label = "#gb#davg#u [deg]";
       spec.y_label = y_label;
       spec.y_headroom = 0.5;
       spec.series.push_back(scatter(beta_deg, y, "runs" + peaks_of, 0));
+      if (band_of) spec.series.back() = with_band(spec.series.back(), r, *band_of);
       if (theory)
         spec.series.push_back(styled(scatter(beta_deg, *theory, "", 1), theory_label, 1, PlotSeries::Style::dashed));
       else
@@ -686,7 +699,8 @@ void write_report_files(AnalyzeReport& r) {
     };
     fig15("fig15a_azmax_vs_beta_bar.png", "Fig. 15a: a#dz,max#u against #gb#davg#u", "a#dz,max#u [m/s#u2#d]", az, &az_th,
           "eq (17a), the paper's #gg#davg#u fit", 0);
-    fig15("fig15b_kappa_vs_beta_bar.png", "Fig. 15b: #gk against #gb#davg#u", "#gk [-]", kap, nullptr, "5/6", velocity_ratio_at_peak);
+    fig15("fig15b_kappa_vs_beta_bar.png", "Fig. 15b: #gk against #gb#davg#u (bars: within 1% of the peak)", "#gk [-]", kap,
+          nullptr, "5/6", velocity_ratio_at_peak, &p.runs);
     fig15("fig15c_tstar_vs_beta_bar.png", "Fig. 15c: t* against #gb#davg#u", "t* [ms]", ts, &ts_th, "eq (17d)", 0);
     fig15("fig15d_zstar_vs_beta_bar.png", "Fig. 15d: z* against #gb#davg#u", "z* [mm]", zs, &zs_th, "eq (17b)", 0);
   }
