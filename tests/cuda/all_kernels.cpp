@@ -29,6 +29,7 @@
 #include "kernels/pressure_cg.hpp"
 #include "kernels/projection.hpp"
 #include "kernels/reductions.hpp"
+#include "kernels/scalar_transport.hpp"
 #include "kernels/stream_triad.hpp"
 #include "kernels/vof.hpp"
 #include "solver/grid.hpp"
@@ -192,6 +193,35 @@ void momentum_kernels(const solver::Grid& grid, Fields& f) {
   }
 }
 
+// The scalar transport (k, omega): the sweep, the residual, the cut cells' gradient, the total,
+// with every optional input given so that each branch is compiled.
+void scalar_kernels(const solver::Grid& grid, Fields& f) {
+  const IndexBox cells = grid.range(solver::Range::interior);
+  ScalarInputs in;
+  in.g = grid.metric();
+  in.phi_k = f.r;
+  in.phi_n = f.x;
+  in.phi_nm1 = f.x;
+  in.flux = f.flux;
+  in.aperture = f.aperture;
+  in.fluid_fraction = f.fluid_fraction;
+  in.diffusivity = f.mu;
+  in.capacity = f.rho;
+  in.source_u = f.b;
+  in.source_p = f.inv_diag;
+  in.c0 = 1.5, in.c1 = -2, in.c2 = 0.5, in.inv_dt = 1e3;
+  for (int b = 0; b < 3; ++b) {
+    in.centroids.cell.v[b] = grid.make_cell_field("check::centroid");
+    in.grad.v[b] = grid.make_cell_field("check::grad");
+    for (int a = 0; a < 3; ++a)
+      if (a != b) in.centroids.face[a][b] = grid.make_face_field("check::face_centroid")[a];
+  }
+  scalar_gradient(in, cells, f.r, in.grad);
+  scalar_sweep(in, cells, f.q, 0);
+  scalar_residual(in, cells, f.q);
+  scalar_total(cells, grid.metric(), f.q, f.fluid_fraction);
+}
+
 void pressure_kernels(const solver::Grid& grid, Fields& f) {
   const GridMetric& g = grid.metric();
   const IndexBox cells = grid.range(solver::Range::interior);
@@ -322,6 +352,7 @@ int run() {
   boundary_and_initial_kernels(grid, f);
   vof_kernels(grid, f);
   momentum_kernels(grid, f);
+  scalar_kernels(grid, f);
   pressure_kernels(grid, f);
   projection_kernels(grid, f);
   body_kernels(grid, f);
