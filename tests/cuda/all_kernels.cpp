@@ -17,6 +17,7 @@
 #include "kernels/green_gauss.hpp"
 #include "kernels/hric.hpp"
 #include "kernels/initial_fields.hpp"
+#include "kernels/k_omega.hpp"
 #include "kernels/mg_coarsen.hpp"
 #include "kernels/mg_smooth.hpp"
 #include "kernels/mg_transfer.hpp"
@@ -220,6 +221,16 @@ void scalar_kernels(const solver::Grid& grid, Fields& f) {
   scalar_sweep(in, cells, f.q, 0);
   scalar_residual(in, cells, f.q);
   scalar_total(cells, grid.metric(), f.q, f.fluid_fraction);
+  // The k-omega model's kernels on the same fields (k = x, omega = r).
+  KOmegaInputs model;
+  model.g = grid.metric();
+  model.velocity = f.u;
+  model.k = f.x, model.omega = f.r, model.rho = f.rho, model.mu_t = f.mu;
+  model.fluid_fraction = f.fluid_fraction;
+  const KOmegaSources out{f.b, f.q, f.p, f.outflow_rate};
+  k_omega_sources(model, cells, out);
+  eddy_viscosity(cells, f.x, f.r, f.rho, f.fluid_fraction, f.r_plus);
+  turbulent_diffusivity(cells, f.mu, f.r_plus, 0.5, f.r_minus);
 }
 
 void pressure_kernels(const solver::Grid& grid, Fields& f) {

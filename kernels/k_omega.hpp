@@ -1,0 +1,167 @@
+// The paper's "standard k-omega" model: Wilcox's 1998 model (Wilcox, Turbulence Modeling for CFD,
+// 2nd ed., 1998, section 4.3; docs/turbulence.md has what was read where), in the mixture form
+// (rho, mu of eq 10 of the paper):
+//
+//   rho Dk/Dt     = P - beta* rho omega k + div((mu + sigma* mu_t) grad k)
+//   rho Domega/Dt = alpha (omega / k) P - beta rho omega^2 + div((mu + sigma mu_t) grad omega)
+//   mu_t = rho k / omega,   P = mu_t S^2,  S^2 = 2 S_ij S_ij (incompressible: the 2/3 rho k
+//   delta_ij part of the Reynolds stress does no work)
+//
+// with alpha = 13/25, beta = beta_0 f_beta, beta_0 = 9/125, f_beta = (1 + 70 chi_w)/(1 + 80 chi_w),
+// chi_w = |Omega_ij Omega_jk S_ki / (beta*_0 omega)^3| (0 in 2D), beta* = beta*_0 f_beta*,
+// beta*_0 = 9/100, f_beta* = 1 for chi_k <= 0 and (1 + 680 chi_k^2)/(1 + 400 chi_k^2) for
+// chi_k > 0, chi_k = grad k . grad omega / omega^3, and sigma = sigma* = 1/2 multiplying mu_t
+// (Fluent writes the same as sigma_k = sigma_omega = 2 dividing it).
+//
+// The sources per unit of the capacity rho, as kernels/scalar_transport.hpp takes them:
+//  - k:     S_u = P / rho,   S_p = -beta* omega (implicit destruction: k stays positive);
+//  - omega: S_u = alpha S^2 + beta omega_k^2,   S_p = -2 beta omega_k, the Newton linearisation of
+//    -beta omega^2 about the latest iterate omega_k (omega stays positive: the update divides a
+//    positive history plus S_u by a positive diagonal), and alpha (omega / k) P = alpha rho S^2
+//    needs no division by k.
+// The production of k is limited to 10 beta* rho k omega (the limiter of Menter, Kuntz and
+// Langtry 2003), so that a stagnation point's strain cannot inflate k without bound; the number
+// of cells where it acts is returned.
+#pragma once
+
+#include "kernels/grid_metric.hpp"
+
+namespace plunge::kernels {
+
+struct KOmegaConstants {
+  Real alpha = Real(13) / 25;
+  Real beta0 = Real(9) / 125;
+  Real beta_star0 = Real(9) / 100;
+  Real sigma = Real(0.5);       // omega's diffusivity mu + sigma mu_t
+  Real sigma_star = Real(0.5);  // k's diffusivity mu + sigma* mu_t
+  Real production_limit = 10;   // P <= production_limit beta* rho k omega
+};
+
+// f_beta* of Wilcox 1998: 1 where k and omega fall together (chi_k <= 0), up to 1.7 otherwise.
+KOKKOS_INLINE_FUNCTION Real f_beta_star(Real chi_k) {
+  if (chi_k <= 0) return 1;
+  const Real c2 = chi_k * chi_k;
+  return (1 + 680 * c2) / (1 + 400 * c2);
+}
+
+// f_beta of Wilcox 1998 (vortex stretching; chi_w vanishes in 2D).
+KOKKOS_INLINE_FUNCTION Real f_beta(Real chi_w) { return (1 + 70 * chi_w) / (1 + 80 * chi_w); }
+
+// The cell-centred velocity gradient G[a][b] = d u_a / d x_b of the MAC field at cell (i, j, k):
+// the diagonal from the cell's own two faces, the rest from the face values averaged to the
+// neighbouring cell centres (central differences).
+KOKKOS_INLINE_FUNCTION void cell_velocity_gradient(const GridMetric& g, const FaceField& u, int i, int j, int k,
+                                                   int is_2d, Real G[3][3]) {
+  const int idx[3] = {i, j, k};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) G[a][b] = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (is_2d && a == 1) continue;
+    const View3& ua = u[a];
+    const int ai = (a == 0), aj = (a == 1), ak = (a == 2);
+    G[a][a] = (ua(i + ai, j + aj, k + ak) - ua(i, j, k)) / g.width[a](idx[a]);
+    for (int b = 0; b < 3; ++b) {
+      if (b == a || (is_2d && b == 1)) continue;
+      const int bi = (b == 0), bj = (b == 1), bk = (b == 2);
+      // u_a at the centres of the neighbours along b: the mean of each one's two a-faces.
+      const Real up = 0.5 * (ua(i + bi, j + bj, k + bk) + ua(i + bi + ai, j + bj + aj, k + bk + ak));
+      const Real dn = 0.5 * (ua(i - bi, j - bj, k - bk) + ua(i - bi + ai, j - bj + aj, k - bk + ak));
+      G[a][b] = (up - dn) / (g.centre[b](idx[b] + 1) - g.centre[b](idx[b] - 1));
+    }
+  }
+}
+
+struct KOmegaInputs {
+  GridMetric g;
+  FaceField velocity;      // absolute (a gradient does not see the grid's uniform translation)
+  CellField k, omega;      // the latest iterates
+  CellField rho, mu_t;     // mixture density; eddy viscosity of the latest iterates
+  CellField fluid_fraction;  // empty: all fluid
+  KOmegaConstants c;
+  int is_2d = 0;
+};
+
+struct KOmegaSources {
+  CellField k_u, k_p, omega_u, omega_p;  // S_u [k/s, omega/s] and S_p [1/s] of each equation
+};
+
+// "k_omega::sources": the linearised sources of both equations at the fluid cells of `box`.
+// Returns the number of cells where the production limiter acted.
+inline long k_omega_sources(const KOmegaInputs& inputs, const IndexBox& box, const KOmegaSources& out) {
+  const KOmegaInputs in = inputs;
+  const KOmegaSources s = out;
+  long limited = 0;
+  Kokkos::parallel_reduce(
+      "k_omega::sources", policy(box),
+      KOKKOS_LAMBDA(int i, int j, int k, long& count) {
+        if (in.fluid_fraction.data() && in.fluid_fraction(i, j, k) <= 0) {
+          s.k_u(i, j, k) = s.k_p(i, j, k) = s.omega_u(i, j, k) = s.omega_p(i, j, k) = 0;
+          return;
+        }
+        const GridMetric& g = in.g;
+        Real G[3][3];
+        cell_velocity_gradient(g, in.velocity, i, j, k, in.is_2d, G);
+        Real s2 = 0;  // 2 S_ij S_ij
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) {
+            const Real sab = 0.5 * (G[a][b] + G[b][a]);
+            s2 += 2 * sab * sab;
+          }
+        const Real kk = in.k(i, j, k), w = in.omega(i, j, k), rho = in.rho(i, j, k);
+        // chi_k from central differences of k and omega.
+        const int idx[3] = {i, j, k};
+        Real dot = 0;
+        for (int b = 0; b < 3; ++b) {
+          if (in.is_2d && b == 1) continue;
+          const int bi = (b == 0), bj = (b == 1), bk = (b == 2);
+          const Real h = g.centre[b](idx[b] + 1) - g.centre[b](idx[b] - 1);
+          const Real dk = (in.k(i + bi, j + bj, k + bk) - in.k(i - bi, j - bj, k - bk)) / h;
+          const Real dw = (in.omega(i + bi, j + bj, k + bk) - in.omega(i - bi, j - bj, k - bk)) / h;
+          dot += dk * dw;
+        }
+        const Real beta_star = in.c.beta_star0 * f_beta_star(dot / (w * w * w));
+        // chi_w = |Omega_ij Omega_jk S_ki| / (beta*_0 omega)^3.
+        Real triple = 0;
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b)
+            for (int c = 0; c < 3; ++c)
+              triple += 0.5 * (G[a][b] - G[b][a]) * 0.5 * (G[b][c] - G[c][b]) * 0.5 * (G[c][a] + G[a][c]);
+        const Real bw = in.c.beta_star0 * w;
+        const Real beta = in.c.beta0 * f_beta(kmath::abs(triple) / (bw * bw * bw));
+        Real production = in.mu_t(i, j, k) * s2;
+        const Real cap = in.c.production_limit * beta_star * rho * kk * w;
+        if (production > cap) {
+          production = cap;
+          ++count;
+        }
+        s.k_u(i, j, k) = production / rho;
+        s.k_p(i, j, k) = -beta_star * w;
+        // alpha (omega / k) P with P = mu_t S^2 = rho (k / omega) S^2 is alpha rho S^2, unlimited
+        // (Menter, Kuntz and Langtry 2003 limit the production of k only).
+        s.omega_u(i, j, k) = in.c.alpha * s2 + beta * w * w;
+        s.omega_p(i, j, k) = -2 * beta * w;
+      },
+      limited);
+  return limited;
+}
+
+// "k_omega::eddy_viscosity": mu_t = rho k / omega at the fluid cells of `box` (0 in solid cells).
+inline void eddy_viscosity(const IndexBox& box, const CellField& k, const CellField& omega, const CellField& rho,
+                           const CellField& fluid_fraction, const CellField& mu_t) {
+  Kokkos::parallel_for(
+      "k_omega::eddy_viscosity", policy(box), KOKKOS_LAMBDA(int i, int j, int kk) {
+        const bool solid = fluid_fraction.data() && fluid_fraction(i, j, kk) <= 0;
+        mu_t(i, j, kk) = solid ? Real(0) : rho(i, j, kk) * k(i, j, kk) / omega(i, j, kk);
+      });
+}
+
+// "k_omega::diffusivity": mu + sigma mu_t into `out` (sigma: sigma* for k, sigma for omega).
+inline void turbulent_diffusivity(const IndexBox& box, const CellField& mu, const CellField& mu_t, Real sigma,
+                                  const CellField& out) {
+  Kokkos::parallel_for(
+      "k_omega::diffusivity", policy(box), KOKKOS_LAMBDA(int i, int j, int k) {
+        out(i, j, k) = mu(i, j, k) + sigma * mu_t(i, j, k);
+      });
+}
+
+}  // namespace plunge::kernels
