@@ -60,11 +60,15 @@ PeakBand peak_band_of(const RunHistory& h, const Contact& c, const std::vector<d
   };
   const double t_lo = lo > 0 ? crossing(lo - 1, lo) : t[lo];
   const double t_hi = hi + 1 < f.size() ? crossing(hi + 1, hi) : t[hi];
+  // The state at each edge, as at the peak (kappa falls with time: the early edge is the high one).
+  PeakState early, late;
+  fill_state(h, c, t_lo, early);
+  fill_state(h, c, t_hi, late);
   PeakBand b;
-  b.t_star_lo = t_lo - c.t;
-  b.t_star_hi = t_hi - c.t;
-  b.kappa_hi = -interpolate_at(h.t, h.vz, t_lo) / c.v_z0;
-  b.kappa_lo = -interpolate_at(h.t, h.vz, t_hi) / c.v_z0;
+  b.t_star_lo = early.t_star;
+  b.t_star_hi = late.t_star;
+  b.kappa_hi = early.kappa;
+  b.kappa_lo = late.kappa;
   return b;
 }
 

@@ -154,6 +154,33 @@ std::string csv_field(const std::string& text) {
   return q + "\"";
 }
 
+// One row of a CSV table: every text field through csv_field, every number in %.10g, so no
+// writer can forget the quoting.
+class CsvRow {
+ public:
+  CsvRow& text(const std::string& field) {
+    next() << csv_field(field);
+    return *this;
+  }
+  CsvRow& number(double v) {
+    next() << num(v, "%.10g");
+    return *this;
+  }
+  CsvRow& count(std::size_t n) {
+    next() << n;
+    return *this;
+  }
+  std::string line() const { return os_.str() + "\n"; }
+
+ private:
+  std::ostringstream& next() {
+    if (fields_++ > 0) os_ << ",";
+    return os_;
+  }
+  std::ostringstream os_;
+  int fields_ = 0;
+};
+
 std::string percent(double ratio_minus_one) { return num(100.0 * ratio_minus_one, "%+.2f") + "%"; }
 
 // kappa over the instants at which the smoothed a_z is within peak_band of its maximum.
@@ -199,20 +226,25 @@ std::string format_report(const AnalyzeReport& r) {
     const char* th[] = {"run", "beta_bar", "gamma", "a_zmax", "eq_(1a)", "error", "a_zmax_g", "t_star_g", "z_star_g",
                         "kappa", "kappa_1%", "kappa_g", "gamma_bar", "LOWESS"};
     const char* tu[] = {"", "[deg]", "[-]", "[m/s^2]", "[m/s^2]", "", "[m/s^2]", "[s]", "[m]", "[-]", "band", "[-]", "[-]", "bias"};
-    for (std::size_t c = 0; c < 14; ++c) os << pad(th[c], c == 0 ? name_w : w + (c == 10 ? 3 : 0));
+    // Each column's width: the run's name, then w, and the band ("0.797-0.865") three wider.
+    std::size_t width[14];
+    for (std::size_t c = 0; c < 14; ++c) width[c] = c == 0 ? name_w : (c == 10 ? w + 3 : w);
+    for (std::size_t c = 0; c < 14; ++c) os << pad(th[c], width[c]);
     os << "\n";
-    for (std::size_t c = 0; c < 14; ++c) os << pad(tu[c], c == 0 ? name_w : w + (c == 10 ? 3 : 0));
+    for (std::size_t c = 0; c < 14; ++c) os << pad(tu[c], width[c]);
     os << "\n";
     for (std::size_t i = 0; i < r.peaks.size(); ++i) {
       if (!r.theory[i]) continue;
       const RunTheory& t = *r.theory[i];
       const PeakState& s = chosen(r, i);
-      os << pad(run_name(r.peaks[i].source), name_w) << pad(num(rad_to_deg(t.beta_bar), "%.4g"), w)
-         << pad(num(t.gamma_fit, "%.4g"), w) << pad(num(s.a_zmax, "%.5g"), w) << pad(num(t.a_zmax, "%.5g"), w)
-         << pad(percent(s.a_zmax / t.a_zmax - 1), w) << pad(num(t.gravity.a_zmax, "%.5g"), w)
-         << pad(num(t.gravity.t_star, "%.4g"), w) << pad(num(t.gravity.z_star, "%.4g"), w) << pad(num(s.kappa, "%.4f"), w)
-         << pad(band_text(r.peaks[i].band), w + 3) << pad(num(t.gravity.kappa, "%.4f"), w) << pad(num(t.gamma_bar, "%.4f"), w) << pad(percent(t.lowess_bias), w)
-         << "\n";
+      const std::string cells[14] = {run_name(r.peaks[i].source), num(rad_to_deg(t.beta_bar), "%.4g"),
+                                     num(t.gamma_fit, "%.4g"), num(s.a_zmax, "%.5g"), num(t.a_zmax, "%.5g"),
+                                     percent(s.a_zmax / t.a_zmax - 1), num(t.gravity.a_zmax, "%.5g"),
+                                     num(t.gravity.t_star, "%.4g"), num(t.gravity.z_star, "%.4g"), num(s.kappa, "%.4f"),
+                                     band_text(r.peaks[i].band), num(t.gravity.kappa, "%.4f"), num(t.gamma_bar, "%.4f"),
+                                     percent(t.lowess_bias)};
+      for (std::size_t c = 0; c < 14; ++c) os << pad(cells[c], width[c]);
+      os << "\n";
     }
   }
   if (r.peaks.size() == 1 && r.theory[0]) {
@@ -262,10 +294,12 @@ void write_table2(const AnalyzeReport& r, const std::string& csv, const std::str
   for (const GroupSeries& g : r.groups) {
     if (!g.fitted) continue;
     const SeriesFits& f = g.fits;
-    c << csv_field(group_name(g.label)) << "," << g.runs.size() << "," << num(f.az_vs_v0sq.slope, "%.10g") << ","
-      << num(f.az_vs_v0sq.intercept, "%.10g") << "," << num(f.az_vs_v0sq.r2, "%.10g") << ","
-      << num(f.shape_factor_st, "%.10g") << "," << num(f.shape_factor_s, "%.10g") << "," << num(f.z_star_theory, "%.10g")
-      << "," << num(f.rmse_z_star, "%.10g") << "\n";
+    CsvRow row;
+    row.text(group_name(g.label)).count(g.runs.size());
+    for (double v : {f.az_vs_v0sq.slope, f.az_vs_v0sq.intercept, f.az_vs_v0sq.r2, f.shape_factor_st, f.shape_factor_s,
+                     f.z_star_theory, f.rmse_z_star})
+      row.number(v);
+    c << row.line();
     m << "| " << group_name(g.label) << " | " << g.runs.size() << " | " << num(f.az_vs_v0sq.slope, "%.4f") << " v0^2 "
       << (f.az_vs_v0sq.intercept < 0 ? "- " : "+ ") << num(std::abs(f.az_vs_v0sq.intercept), "%.4f") << " | "
       << num(f.az_vs_v0sq.r2, "%.4f") << " | " << num(f.shape_factor_st, "%.4f") << " | " << num(f.shape_factor_s, "%.4f")
@@ -299,6 +333,11 @@ PlotSeries scatter(std::vector<double> x, std::vector<double> y, std::string lab
 
 // The runs' kappa with the 1% band of each smoothed peak as a bar (PeakBand): how far the peak's instant,
 // and kappa with it, can move on that signal.
+// What the bars are, for a legend or a title: nothing with --raw, which draws none.
+std::string band_note(const AnalyzeReport& r) {
+  return r.options.fit_raw_peaks ? std::string() : std::string(" (bars: within 1% of the peak)");
+}
+
 PlotSeries with_band(PlotSeries s, const AnalyzeReport& r, const std::vector<std::size_t>& runs) {
   if (r.options.fit_raw_peaks) return s;  // the band is the smoothed peak's
   for (std::size_t i : runs) {
@@ -385,17 +424,16 @@ void write_report_files(AnalyzeReport& r) {
     os << ",band_t_star_lo[s],band_t_star_hi[s],band_kappa_lo[-],band_kappa_hi[-]\n";
     for (std::size_t i = 0; i < n; ++i) {
       const PeakResult& p = r.peaks[i];
-      os << csv_field(run_name(p.source)) << "," << csv_field(r.groups_of[i]) << "," << csv_field(p.source) << ","
-         << num(p.contact.t, "%.10g") << ","
-         << num(p.contact.v_z0, "%.10g");
+      CsvRow row;
+      row.text(run_name(p.source)).text(r.groups_of[i]).text(p.source).number(p.contact.t).number(p.contact.v_z0);
       for (const PeakState* s : {&p.raw, &p.smoothed}) {
         for (double v : {s->a_zmax, s->t_star, s->z_star, s->vz_star, s->kappa, s->theta, s->vx,
                          s->a_xmax, s->delay}) {
-          os << "," << num(v, "%.10g");
+          row.number(v);
         }
       }
-      for (double v : {p.band.t_star_lo, p.band.t_star_hi, p.band.kappa_lo, p.band.kappa_hi}) os << "," << num(v, "%.10g");
-      os << "\n";
+      for (double v : {p.band.t_star_lo, p.band.t_star_hi, p.band.kappa_lo, p.band.kappa_hi}) row.number(v);
+      os << row.line();
     }
     write_text(at("peaks.csv"), os.str(), r.files);
   }
@@ -407,8 +445,8 @@ void write_report_files(AnalyzeReport& r) {
       if (!g.fitted) continue;
       const SeriesFits& f = g.fits;
       auto row = [&](const char* name, const LinearFit& lf) {
-        fits << csv_field(g.label) << "," << name << "," << num(lf.slope, "%.10g") << "," << num(lf.intercept, "%.10g") << ","
-             << num(lf.r2, "%.10g") << "," << num(lf.rmse, "%.10g") << "," << lf.n << "\n";
+        fits << CsvRow().text(g.label).text(name).number(lf.slope).number(lf.intercept).number(lf.r2).number(lf.rmse)
+                    .count(lf.n).line();
       };
       row("a_zmax_vs_v0sq", f.az_vs_v0sq);
       row("t_star_vs_inv_v0", f.tstar_vs_inv_v0);
@@ -419,15 +457,16 @@ void write_report_files(AnalyzeReport& r) {
           {"shape_factor_S", {f.shape_factor_s, "(kg/m)^-1/2"}}, {"z_star_theory", {f.z_star_theory, "m"}},
           {"rmse_z_star", {f.rmse_z_star, "m"}}, {"rmse_t_star", {f.rmse_t_star, "s"}},
           {"rmse_vz_star", {f.rmse_vz_star, "m/s"}}, {"rmse_kappa", {f.rmse_kappa, "-"}}};
-      for (const auto& [name, v] : values) summary << csv_field(g.label) << "," << name << "," << num(v.first, "%.10g") << "," << v.second << "\n";
+      for (const auto& [name, v] : values) summary << CsvRow().text(g.label).text(name).number(v.first).text(v.second).line();
     }
     if (r.pile_up.present) {
       const PileUpStudy& p = r.pile_up;
-      fits << "pile_up,gamma_bar_vs_tan_beta_bar," << num(p.fit.slope, "%.10g") << "," << num(p.fit.intercept, "%.10g")
-           << "," << num(p.fit.r2, "%.10g") << "," << num(p.fit.rmse, "%.10g") << "," << p.fit.n << "\n";
-      summary << "pile_up,tan_beta_bar_lo," << num(p.tan_lo, "%.10g") << ",-\n"
-              << "pile_up,tan_beta_bar_hi," << num(p.tan_hi, "%.10g") << ",-\n"
-              << "pile_up,largest_difference_from_paper_fit," << num(p.largest_difference, "%.10g") << ",-\n";
+      fits << CsvRow().text("pile_up").text("gamma_bar_vs_tan_beta_bar").number(p.fit.slope).number(p.fit.intercept)
+                  .number(p.fit.r2).number(p.fit.rmse).count(p.fit.n).line();
+      for (const auto& [name, v] : {std::pair<const char*, double>{"tan_beta_bar_lo", p.tan_lo},
+                                    {"tan_beta_bar_hi", p.tan_hi},
+                                    {"largest_difference_from_paper_fit", p.largest_difference}})
+        summary << CsvRow().text("pile_up").text(name).number(v).text("-").line();
     }
     write_text(at("fits.csv"), fits.str(), r.files);
     write_text(at("summary.csv"), summary.str(), r.files);
@@ -452,14 +491,15 @@ void write_report_files(AnalyzeReport& r) {
       const double nan = std::nan("");
       const RunTheory t = r.theory[i].value_or(RunTheory());
       const bool has = r.theory[i].has_value();
-      os << csv_field(run_name(r.peaks[i].source)) << "," << csv_field(r.groups_of[i]);
+      CsvRow row;
+      row.text(run_name(r.peaks[i].source)).text(r.groups_of[i]);
       for (double v : {r.peaks[i].contact.v_z0, s.z_star, zt[i], s.t_star, tt[i], s.vz_star, vt[i], s.kappa,
                        velocity_ratio_at_peak, has ? rad_to_deg(t.beta_bar) : nan, has ? t.gamma_fit : nan, s.a_zmax,
                        has ? t.a_zmax : nan, has ? t.t_star : nan, has ? t.z_star : nan, has ? t.gravity.a_zmax : nan,
                        has ? t.gravity.t_star : nan, has ? t.gravity.z_star : nan, has ? t.gravity.kappa : nan,
                        has ? t.gamma_bar : nan, has ? t.lowess_bias : nan})
-        os << "," << num(v, "%.10g");
-      os << "\n";
+        row.number(v);
+      os << row.line();
     }
     write_text(at("theory.csv"), os.str(), r.files);
   }
@@ -548,7 +588,7 @@ void write_report_files(AnalyzeReport& r) {
                                   who + "eq (3) with S#dT#u: " + num(1e3 * f.z_star_theory, "%.4g") + " mm", c,
                                   PlotSeries::Style::dashed));
       f4c.series.push_back(scatter(v0, vs, who + "runs", c));
-      f4d.series.push_back(with_band(scatter(v0, kap, who + "runs (bars: within 1% of the peak)", c), r, g.runs));
+      f4d.series.push_back(with_band(scatter(v0, kap, who + "runs" + band_note(r), c), r, g.runs));
       const std::optional<WedgeSetup>& wedge = r.wedges[g.runs.front()];
       if (wedge) {
         // Momentum theory with gravity over the group's speeds (the paper's gamma at beta_bar).
@@ -699,7 +739,7 @@ void write_report_files(AnalyzeReport& r) {
     };
     fig15("fig15a_azmax_vs_beta_bar.png", "Fig. 15a: a#dz,max#u against #gb#davg#u", "a#dz,max#u [m/s#u2#d]", az, &az_th,
           "eq (17a), the paper's #gg#davg#u fit", 0);
-    fig15("fig15b_kappa_vs_beta_bar.png", "Fig. 15b: #gk against #gb#davg#u (bars: within 1% of the peak)", "#gk [-]", kap,
+    fig15("fig15b_kappa_vs_beta_bar.png", "Fig. 15b: #gk against #gb#davg#u" + band_note(r), "#gk [-]", kap,
           nullptr, "5/6", velocity_ratio_at_peak, &p.runs);
     fig15("fig15c_tstar_vs_beta_bar.png", "Fig. 15c: t* against #gb#davg#u", "t* [ms]", ts, &ts_th, "eq (17d)", 0);
     fig15("fig15d_zstar_vs_beta_bar.png", "Fig. 15d: z* against #gb#davg#u", "z* [mm]", zs, &zs_th, "eq (17b)", 0);

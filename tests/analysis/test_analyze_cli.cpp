@@ -505,4 +505,13 @@ TEST(AnalyzeStudy, NamesWithCommasAreQuotedInTheTables) {
   const plunge::testing::CsvTable fits = plunge::testing::read_csv(fs::path(o.out_dir) / "fits.csv");
   EXPECT_EQ(fits.text("group", 0), "deadrise_deg=30,mass=4.6842");
   EXPECT_EQ(fits.text("fit", 0), "a_zmax_vs_v0sq");
+  const plunge::testing::CsvTable summary = plunge::testing::read_csv(fs::path(o.out_dir) / "summary.csv");
+  EXPECT_EQ(summary.text("group", 0), "deadrise_deg=30,mass=4.6842");
+  EXPECT_EQ(summary.text("name", 0), "rho");
+  EXPECT_EQ(summary.text("unit", 0), "kg/m^3");
+  const plunge::testing::CsvTable table2 = plunge::testing::read_csv(fs::path(o.out_dir) / "table2.csv");
+  ASSERT_EQ(table2.rows, 1u);
+  EXPECT_EQ(table2.text("group", 0), "deadrise_deg=30,mass=4.6842");
+  EXPECT_EQ(table2.number("runs", 0), 2.0);
+  EXPECT_GT(table2.number("S_T[kg/m]", 0), 0.0);
 }
