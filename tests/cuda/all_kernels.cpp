@@ -33,6 +33,7 @@
 #include "kernels/scalar_transport.hpp"
 #include "kernels/stream_triad.hpp"
 #include "kernels/vof.hpp"
+#include "kernels/wall_function.hpp"
 #include "solver/grid.hpp"
 
 #include <cstdio>
@@ -233,6 +234,18 @@ void scalar_kernels(const solver::Grid& grid, Fields& f) {
   turbulent_diffusivity(cells, f.mu, f.r_plus, 0.5, f.r_minus);
 }
 
+// The wall treatment's point functions in device code (they enter the k-omega wall kernels).
+void wall_function_points(const solver::Grid& grid, Fields& f) {
+  const CellField out = f.q;
+  const WallLaw law;
+  const KOmegaConstants c;
+  Kokkos::parallel_for(
+      "check::wall_function", policy(grid.range(solver::Range::interior)), KOKKOS_LAMBDA(int i, int j, int k) {
+        const Real u_star = friction_velocity(Real(1) + i, Real(5e-4), Real(1e-6), law);
+        out(i, j, k) = wall_omega(u_star, Real(5e-4), Real(1e-6), c.beta0, c.beta_star0, law) + wall_u_plus(Real(j + k), law);
+      });
+}
+
 void pressure_kernels(const solver::Grid& grid, Fields& f) {
   const GridMetric& g = grid.metric();
   const IndexBox cells = grid.range(solver::Range::interior);
@@ -364,6 +377,7 @@ int run() {
   vof_kernels(grid, f);
   momentum_kernels(grid, f);
   scalar_kernels(grid, f);
+  wall_function_points(grid, f);
   pressure_kernels(grid, f);
   projection_kernels(grid, f);
   body_kernels(grid, f);
