@@ -61,4 +61,18 @@ KOKKOS_INLINE_FUNCTION Real wall_omega(Real u_star, Real y, Real nu, Real beta0,
   return kmath::sqrt(viscous * viscous + log_layer * log_layer);
 }
 
+// "wall::values": for each wall sample n (the speed parallel to the wall relative to it, the
+// distance from the wall, the kinematic viscosity), the friction velocity and omega's wall value:
+// the form in which the wall kernels of the domain sides and the cut cells will call the law.
+inline void wall_values(const View1& speed, const View1& distance, const View1& nu, Real beta0, Real beta_star0,
+                        const WallLaw& law, const View1& u_star, const View1& omega) {
+  const WallLaw w = law;
+  Kokkos::parallel_for(
+      "wall::values", Kokkos::RangePolicy<ExecSpace>(0, speed.extent(0)), KOKKOS_LAMBDA(int n) {
+        const Real u = friction_velocity(speed(n), distance(n), nu(n), w);
+        u_star(n) = u;
+        omega(n) = wall_omega(u, distance(n), nu(n), beta0, beta_star0, w);
+      });
+}
+
 }  // namespace plunge::kernels

@@ -234,16 +234,15 @@ void scalar_kernels(const solver::Grid& grid, Fields& f) {
   turbulent_diffusivity(cells, f.mu, f.r_plus, 0.5, f.r_minus);
 }
 
-// The wall treatment's point functions in device code (they enter the k-omega wall kernels).
-void wall_function_points(const solver::Grid& grid, Fields& f) {
-  const CellField out = f.q;
-  const WallLaw law;
+// The wall treatment (its point functions through the kernel that samples them).
+void wall_function_kernels() {
+  const View1 speed("check::speed", 4), distance("check::distance", 4), nu("check::nu", 4), u_star("check::u_star", 4),
+      omega("check::omega", 4);
+  Kokkos::deep_copy(speed, 1.0);
+  Kokkos::deep_copy(distance, 5e-4);
+  Kokkos::deep_copy(nu, 1e-6);
   const KOmegaConstants c;
-  Kokkos::parallel_for(
-      "check::wall_function", policy(grid.range(solver::Range::interior)), KOKKOS_LAMBDA(int i, int j, int k) {
-        const Real u_star = friction_velocity(Real(1) + i, Real(5e-4), Real(1e-6), law);
-        out(i, j, k) = wall_omega(u_star, Real(5e-4), Real(1e-6), c.beta0, c.beta_star0, law) + wall_u_plus(Real(j + k), law);
-      });
+  wall_values(speed, distance, nu, c.beta0, c.beta_star0, WallLaw(), u_star, omega);
 }
 
 void pressure_kernels(const solver::Grid& grid, Fields& f) {
@@ -377,7 +376,7 @@ int run() {
   vof_kernels(grid, f);
   momentum_kernels(grid, f);
   scalar_kernels(grid, f);
-  wall_function_points(grid, f);
+  wall_function_kernels();
   pressure_kernels(grid, f);
   projection_kernels(grid, f);
   body_kernels(grid, f);

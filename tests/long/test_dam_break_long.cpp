@@ -37,3 +37,18 @@ TEST(TwoPhaseLong, DamBreakGridSequence) {
       EXPECT_LT(std::abs(errors[m]), 0.10) << "a/" << cells_per_a << ", point " << m;  // issue 4's 10%
   }
 }
+
+// Issue 18's judgement on the experiment's time origin (tests/unit/test_two_phase.cpp) at a/32,
+// laminar: every measured point after T = 1.19 within 5% on Z once the front passes Z = 1.44 at
+// T = 1.19.
+TEST(TwoPhaseLong, DamBreakFrontFollowsMartinMoyceOnTheirTimeOriginFine) {
+  const plunge::validation::FrontHistory h = plunge::validation::dam_break_front(32, 0.25);
+  std::vector<double> errors;
+  double shift = 0;
+  const double worst = plunge::validation::dam_break_shifted_error(h, &errors, &shift);
+  std::cout << "[ dam break ] a/32, laminar, time shifted by " << shift << " in T: Z errors after (%):";
+  for (double e : errors) std::cout << " " << std::round(e * 1000) / 10;
+  std::cout << "; max " << worst * 100 << " %, wall " << h.wall_seconds << " s\n";
+  ASSERT_EQ(errors.size(), 12u);
+  EXPECT_LT(worst, 0.05);
+}

@@ -78,6 +78,23 @@ TEST(TwoPhase, DamBreakFrontFollowsMartinMoyceCoarse) {
   }
 }
 
+// Issue 18's judgement of the same run, as the experiment defines its time: the computed time
+// shifted so that the front passes Z = 1.44 at T = 1.19, as Martin and Moyce fixed theirs; then
+// every later measured point within 5% on Z. Laminar (the model is not in the step yet; issue 18
+// asks the same with k-omega) and with the default mass transport of momentum, at a/16.
+TEST(TwoPhase, DamBreakFrontFollowsMartinMoyceOnTheirTimeOrigin) {
+  const validation::FrontHistory h = validation::dam_break_front(16, 0.25);
+  std::vector<double> errors;
+  double shift = 0;
+  const double worst = validation::dam_break_shifted_error(h, &errors, &shift);
+  std::cout << "[ dam break ] a/16, laminar, time shifted by " << shift << " in T (the front at Z = 1.44 at T = 1.19):"
+            << " Z errors after (%):";
+  for (double e : errors) std::cout << " " << std::round(e * 1000) / 10;
+  std::cout << "; max " << worst * 100 << " %\n";
+  ASSERT_EQ(errors.size(), 12u);
+  EXPECT_LT(worst, 0.05);  // issue 18: every later measured point within 5%
+}
+
 TEST(TwoPhase, DivergingRunStopsWithStepTimeAndFieldAndKeepsItsOutput) {
   // The dam break with a fixed step 50 times too long: the Courant number passes the hard bound.
   std::string text = validation::dam_break_case(8, 3.4);

@@ -67,3 +67,26 @@ TEST(WallFunction, OmegaAtTheWallIsEachLayersValueWhereThatLayerHolds) {
     EXPECT_NEAR(kernels::wall_omega(u_star, y, nu, c.beta0, c.beta_star0, law), log_layer, 1e-4 * log_layer);
   }
 }
+
+TEST(WallFunction, TheWallKernelGivesThePointFunctionsValues) {
+  // kernels::wall_values over samples from the sublayer to the log layer equals the point
+  // functions called on the host (the same code: bit for bit on the host backend).
+  const kernels::WallLaw law;
+  const kernels::KOmegaConstants c;
+  const int n = 4;
+  const double speeds[n] = {1e-4, 1e-2, 0.5, 5.0};
+  View1 speed("speed", n), distance("distance", n), nu("nu", n), u_star("u_star", n), omega("omega", n);
+  auto hs = Kokkos::create_mirror_view(speed);
+  for (int m = 0; m < n; ++m) hs(m) = speeds[m];
+  Kokkos::deep_copy(speed, hs);
+  Kokkos::deep_copy(distance, 5e-4);
+  Kokkos::deep_copy(nu, 1e-6);
+  kernels::wall_values(speed, distance, nu, c.beta0, c.beta_star0, law, u_star, omega);
+  auto hu = Kokkos::create_mirror_view_and_copy(HostSpace(), u_star);
+  auto hw = Kokkos::create_mirror_view_and_copy(HostSpace(), omega);
+  for (int m = 0; m < n; ++m) {
+    const double u = kernels::friction_velocity(speeds[m], 5e-4, 1e-6, law);
+    EXPECT_EQ(hu(m), u) << m;
+    EXPECT_EQ(hw(m), kernels::wall_omega(u, 5e-4, 1e-6, c.beta0, c.beta_star0, law)) << m;
+  }
+}
