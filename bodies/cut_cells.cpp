@@ -336,6 +336,78 @@ void fill_merge_targets(const GridMetric& metric, const CellField& fluid_fractio
       });
 }
 
+// The fluid centroid of each padded cell with 0 < f < 1 (the sum of its Kuhn tetrahedra's fluid
+// moments over their fluid volume), the centre of the others; and the open part's centroid of
+// each face with 0 < aperture < 1 (its sub-faces' triangles), the centre of the others.
+template <class Sampler>
+void fill_centroids(const Sampler& sampler, const GridMetric& metric, const CellField& fluid_fraction,
+                    const FaceField& aperture, const kernels::CutCentroids& out) {
+  const Sampler f = sampler;
+  const GridMetric g = metric;
+  const kernels::CutCentroids c = out;
+  Kokkos::parallel_for(
+      "bodies::cell_centroids", policy(cells_with_ghosts(metric)), KOKKOS_LAMBDA(int i, int j, int k) {
+        const int idx[3] = {i, j, k};
+        Real centroid[3];
+        for (int b = 0; b < 3; ++b) centroid[b] = g.centre[b](idx[b]);
+        const Real ff = fluid_fraction(i, j, k);
+        if (ff > 0 && ff < 1) {
+          const int s = f.lattice.s;
+          Real volume = 0, moment[3] = {0, 0, 0};
+          for_each_kuhn_tet(f, i, j, k, [&](int a, int b, int cc, const int* v, const Real* p) {
+            Real x[4][3];
+            for (int m = 0; m < 4; ++m) {
+              x[m][0] = f.lattice.coord(0, s * i + a + (v[m] & 1));
+              x[m][1] = f.lattice.coord(1, s * j + b + ((v[m] >> 1) & 1));
+              x[m][2] = f.lattice.coord(2, s * k + cc + (v[m] >> 2));
+            }
+            cut::add_tet_side_moment(x, p, true, volume, moment);
+          });
+          if (volume > 0)
+            for (int b = 0; b < 3; ++b) centroid[b] = moment[b] / volume;
+        }
+        for (int b = 0; b < 3; ++b) c.cell[b](i, j, k) = centroid[b];
+      });
+  for (int d = 0; d < 3; ++d) {
+    const int axis = d;
+    int a1, a2;
+    cut::face_axes(axis, a1, a2);
+    const View3 open = aperture[d], out1 = out.face[d][a1], out2 = out.face[d][a2];
+    Kokkos::parallel_for(
+        "bodies::face_centroids", policy(faces_with_ghosts(metric, d)), KOKKOS_LAMBDA(int i, int j, int k) {
+          const int idx[3] = {i, j, k};
+          Real centroid[2] = {g.centre[a1](idx[a1]), g.centre[a2](idx[a2])};
+          const Real ap = open(i, j, k);
+          if (ap > 0 && ap < 1) {
+            const int s = f.lattice.s;
+            int lat[3] = {s * i, s * j, s * k};
+            const int b1 = lat[a1], b2 = lat[a2];
+            Real area = 0, moment[2] = {0, 0};
+            for (int u = 0; u < s; ++u)
+              for (int v = 0; v < s; ++v) {
+                Real phi[4], x[4][2];  // (0,0), (1,0), (0,1), (1,1) in (a1, a2)
+                for (int m = 0; m < 4; ++m) {
+                  lat[a1] = b1 + u + (m & 1);
+                  lat[a2] = b2 + v + (m >> 1);
+                  phi[m] = f(lat[0], lat[1], lat[2]);
+                  x[m][0] = f.lattice.coord(a1, lat[a1]);
+                  x[m][1] = f.lattice.coord(a2, lat[a2]);
+                }
+                const Real t1[3][2] = {{x[0][0], x[0][1]}, {x[1][0], x[1][1]}, {x[3][0], x[3][1]}};
+                const Real p1[3] = {phi[0], phi[1], phi[3]};
+                const Real t2[3][2] = {{x[0][0], x[0][1]}, {x[2][0], x[2][1]}, {x[3][0], x[3][1]}};
+                const Real p2[3] = {phi[0], phi[2], phi[3]};
+                cut::add_triangle_fluid_moment(t1, p1, area, moment);
+                cut::add_triangle_fluid_moment(t2, p2, area, moment);
+              }
+            if (area > 0) centroid[0] = moment[0] / area, centroid[1] = moment[1] / area;
+          }
+          out1(i, j, k) = centroid[0];
+          out2(i, j, k) = centroid[1];
+        });
+  }
+}
+
 template <class Sampler>
 CutCellGeometry compute(const GridMetric& metric, const Sampler& sampler, const CellField& fluid_fraction,
                         const FaceField& aperture, const CutCellOptions& opt) {
@@ -362,6 +434,15 @@ CutCellGeometry compute(const GridMetric& metric, const Sampler& sampler, const 
     geo.surface = compact_surface(metric, has_surface, geo.surface_index);
   }
   fill_surface(sampler, geo.surface, parts);
+  if (opt.centroids) {
+    for (int b = 0; b < 3; ++b) {
+      geo.centroids.cell.v[b] = CellField("bodies::fluid_centroid", np[0], np[1], np[2]);
+      for (int a = 0; a < 3; ++a)
+        if (a != b)
+          geo.centroids.face[a][b] = View3("bodies::face_centroid", np[0] + (a == 0), np[1] + (a == 1), np[2] + (a == 2));
+    }
+    fill_centroids(sampler, metric, fluid_fraction, aperture, geo.centroids);
+  }
   const Real threshold = opt.small_cell_threshold;
   fill_merge_targets(metric, fluid_fraction, geo.surface, threshold);
 

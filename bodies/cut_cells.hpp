@@ -26,6 +26,7 @@
 
 #include "bodies/geometry.hpp"
 #include "kernels/grid_metric.hpp"
+#include "kernels/scalar_transport.hpp"
 
 #include <string>
 
@@ -230,6 +231,102 @@ KOKKOS_INLINE_FUNCTION void kuhn_tet(int t, int v[4]) {
   v[1] = 1 << first;
   v[2] = v[1] | (1 << second);
   v[3] = 7;
+}
+
+// Adds the volume of the tetrahedron (a, b, c, d) and its first moment (volume times centroid).
+KOKKOS_INLINE_FUNCTION void add_tet_moment(const Real a[3], const Real b[3], const Real c[3], const Real d[3],
+                                           Real& volume, Real moment[3]) {
+  Real u[3], v[3], w[3];
+  for (int m = 0; m < 3; ++m) u[m] = b[m] - a[m], v[m] = c[m] - a[m], w[m] = d[m] - a[m];
+  const Real det = u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
+  const Real vol = kmath::abs(det) / 6;
+  volume += vol;
+  for (int m = 0; m < 3; ++m) moment[m] += vol * (a[m] + b[m] + c[m] + d[m]) / 4;
+}
+
+// The point where phi = 0 on the edge from x_u (phi_u) to x_v (phi_v), of opposite signs.
+KOKKOS_INLINE_FUNCTION void edge_zero(const Real xu[3], Real pu, const Real xv[3], Real pv, Real out[3]) {
+  const Real t = pu / (pu - pv);
+  for (int m = 0; m < 3; ++m) out[m] = xu[m] + t * (xv[m] - xu[m]);
+}
+
+// Volume and first moment of the part of the tetrahedron x[4] on the side `side` (true: fluid,
+// phi > 0) of the linear interpolant of p[4], added to volume and moment. One vertex on that
+// side: the corner tetrahedron; three: the whole less the other side's corner; two: the prism
+// between the two edges' crossings (its quadrilateral faces lie in the tetrahedron's faces and
+// the cut plane, so they are plane), split into three tetrahedra.
+KOKKOS_INLINE_FUNCTION void add_tet_side_moment(const Real x[4][3], const Real p[4], bool side, Real& volume,
+                                                Real moment[3]) {
+  int in[4], out[4], ni = 0, no = 0;
+  for (int m = 0; m < 4; ++m) {
+    if (fluid(p[m]) == side)
+      in[ni++] = m;
+    else
+      out[no++] = m;
+  }
+  if (ni == 0) return;
+  if (ni == 4) {
+    add_tet_moment(x[0], x[1], x[2], x[3], volume, moment);
+    return;
+  }
+  if (ni == 1) {
+    Real q[3][3];
+    for (int m = 0; m < 3; ++m) edge_zero(x[in[0]], p[in[0]], x[out[m]], p[out[m]], q[m]);
+    add_tet_moment(x[in[0]], q[0], q[1], q[2], volume, moment);
+    return;
+  }
+  if (ni == 3) {
+    Real whole_v = 0, whole_m[3] = {0, 0, 0}, corner_v = 0, corner_m[3] = {0, 0, 0};
+    add_tet_moment(x[0], x[1], x[2], x[3], whole_v, whole_m);
+    add_tet_side_moment(x, p, !side, corner_v, corner_m);
+    volume += whole_v - corner_v;
+    for (int m = 0; m < 3; ++m) moment[m] += whole_m[m] - corner_m[m];
+    return;
+  }
+  // Two and two: the prism (A, a_c, a_d) - (B, b_c, b_d), A and B on this side, c and d not.
+  const int A = in[0], B = in[1], C = out[0], D = out[1];
+  Real ac[3], ad[3], bc[3], bd[3];
+  edge_zero(x[A], p[A], x[C], p[C], ac);
+  edge_zero(x[A], p[A], x[D], p[D], ad);
+  edge_zero(x[B], p[B], x[C], p[C], bc);
+  edge_zero(x[B], p[B], x[D], p[D], bd);
+  add_tet_moment(x[A], ac, ad, x[B], volume, moment);
+  add_tet_moment(ac, ad, x[B], bc, volume, moment);
+  add_tet_moment(ad, x[B], bc, bd, volume, moment);
+}
+
+// Area and first moment (in its two coordinates) of the fluid part of the triangle x[3] under the
+// linear interpolant of p[3], added to area and moment.
+KOKKOS_INLINE_FUNCTION void add_triangle_moment(const Real a[2], const Real b[2], const Real c[2], Real sign, Real& area,
+                                                Real moment[2]) {
+  const Real ar = Real(0.5) * kmath::abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+  area += sign * ar;
+  for (int m = 0; m < 2; ++m) moment[m] += sign * ar * (a[m] + b[m] + c[m]) / 3;
+}
+
+KOKKOS_INLINE_FUNCTION void add_triangle_fluid_moment(const Real x[3][2], const Real p[3], Real& area, Real moment[2]) {
+  const int nf = int(fluid(p[0])) + int(fluid(p[1])) + int(fluid(p[2]));
+  if (nf == 0) return;
+  if (nf == 3) {
+    add_triangle_moment(x[0], x[1], x[2], 1, area, moment);
+    return;
+  }
+  // The lone vertex (fluid when nf = 1, solid when nf = 2) and its corner triangle.
+  int lone = 0;
+  while ((fluid(p[lone]) ? 1 : 0) != (nf == 1 ? 1 : 0)) ++lone;
+  const int o1 = (lone + 1) % 3, o2 = (lone + 2) % 3;
+  Real q1[2], q2[2];
+  const Real t1 = p[lone] / (p[lone] - p[o1]), t2 = p[lone] / (p[lone] - p[o2]);
+  for (int m = 0; m < 2; ++m) {
+    q1[m] = x[lone][m] + t1 * (x[o1][m] - x[lone][m]);
+    q2[m] = x[lone][m] + t2 * (x[o2][m] - x[lone][m]);
+  }
+  if (nf == 1) {
+    add_triangle_moment(x[lone], q1, q2, 1, area, moment);
+  } else {
+    add_triangle_moment(x[0], x[1], x[2], 1, area, moment);
+    add_triangle_moment(x[lone], q1, q2, -1, area, moment);
+  }
 }
 
 // Whether every corner of a box (cell or face) has |phi| larger than the box's diagonal and one
@@ -644,6 +741,10 @@ struct CutCellOptions {
   int subdivisions = 2;
   // Cells with 0 < fluid_fraction < this are "small" (docs/bodies.md, the small-cell problem).
   double small_cell_threshold = 0.1;
+  // Also the centroids of the cut cells' fluid parts and of the faces' open parts
+  // (CutCellGeometry::centroids), for the scalar transport's cut-cell stencils
+  // (kernels/scalar_transport.hpp): 9 more fields, so only on request.
+  bool centroids = false;
 };
 
 
@@ -672,6 +773,10 @@ struct CutCellGeometry {
   long solid_cells = 0;     // interior cells with f = 0
   double small_cell_threshold = 0.1;
   int subdivisions = 1;
+  // With CutCellOptions::centroids: cell[b] the fluid centroid's coordinate b (the centre of a
+  // whole or solid cell), face[a][b] (b != a) the open part's centroid of the faces normal to a
+  // (the centre of a whole or closed face). A divided cell's is that of all its fluid parts.
+  kernels::CutCentroids centroids;
 };
 
 // fluid_fraction: a padded cell field; aperture: a padded face field (both overwritten, ghosts

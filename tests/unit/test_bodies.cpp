@@ -6,6 +6,7 @@
 #include "bodies/stl_surface.hpp"
 #include "solver/grid.hpp"
 #include "tests/unit/grid_helpers.hpp"
+#include "tests/unit/half_plane.hpp"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -530,4 +531,56 @@ TEST(Bodies, StlReadAndClosedCheck) {
   EXPECT_LT(k.worst_mismatch, 1e-12);
   for (int e = 0; e < 3; ++e) EXPECT_LT(std::abs(g_stl.total_area_vector[e]), 1e-13 * k.total_abs);
   fs::remove_all(dir);
+}
+
+TEST(Bodies, CutCellCentroidsOfAPlaneAreExact) {
+  // A plane body (a huge box) tilted 20 degrees about y, the fluid above it: its signed distance
+  // is affine, so the piecewise-linear cut is exact and so must be the fluid centroids of the
+  // cells and the open parts' centroids of the faces (CutCellOptions::centroids), against the
+  // rectangles and segments clipped by the line (tests/unit/half_plane.hpp).
+  const Grid grid(uniform_axis(0, 0.2, 20), uniform_axis(0, 0.01, 1), uniform_axis(0, 0.2, 20));
+  const double tilt = 20 * M_PI / 180, z0 = 0.0831;
+  const Eigen::Vector3d n(-std::sin(tilt), 0, std::cos(tilt));
+  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n);
+  const Eigen::Vector3d centre = Eigen::Vector3d(0.1, 0, z0) - 50 * n;
+  const BodyShape plane = shape_of(
+      placed(make_box(50, 50, 50), RigidTransform::from_quaternion(q.w(), q.x(), q.y(), q.z(), centre.x(), centre.y(),
+                                                                   centre.z())));
+  const plunge::testing::Eta eta = [&](double x, double z) { return n.x() * (x - 0.1) + n.z() * (z - z0); };
+  CellField fraction = grid.make_cell_field("test::fluid_fraction");
+  FaceField aperture = grid.make_face_field("test::aperture");
+  CutCellOptions opt;
+  opt.centroids = true;
+  const CutCellGeometry geo = compute_cut_cells(grid.metric(), plane, fraction, aperture, opt);
+  ASSERT_TRUE(geo.centroids.given());
+  const GridMetric& g = grid.metric();
+  auto xf = Kokkos::create_mirror_view_and_copy(HostSpace(), g.face[0]);
+  auto zf = Kokkos::create_mirror_view_and_copy(HostSpace(), g.face[2]);
+  auto xc = Kokkos::create_mirror_view_and_copy(HostSpace(), g.centre[0]);
+  auto zc = Kokkos::create_mirror_view_and_copy(HostSpace(), g.centre[2]);
+  auto ff = Kokkos::create_mirror_view_and_copy(HostSpace(), fraction);
+  auto cx = Kokkos::create_mirror_view_and_copy(HostSpace(), geo.centroids.cell[0]);
+  auto cz = Kokkos::create_mirror_view_and_copy(HostSpace(), geo.centroids.cell[2]);
+  auto fx = Kokkos::create_mirror_view_and_copy(HostSpace(), geo.centroids.face[0][2]);  // x faces: their z
+  auto fz = Kokkos::create_mirror_view_and_copy(HostSpace(), geo.centroids.face[2][0]);  // z faces: their x
+  const int ng = g.ng, j = ng;
+  double worst_cell = 0, worst_face = 0;
+  int cut = 0;
+  for (int i = ng; i < ng + 20; ++i)
+    for (int k = ng; k < ng + 20; ++k) {
+      double ex, ez;
+      plunge::testing::half_plane_centroid(eta, xf(i), xf(i + 1), zf(k), zf(k + 1), xc(i), zc(k), ex, ez);
+      if (ff(i, j, k) > 0 && ff(i, j, k) < 1) ++cut;
+      worst_cell = std::fmax(worst_cell, std::fmax(std::fabs(cx(i, j, k) - ex), std::fabs(cz(i, j, k) - ez)));
+      double middle;
+      if (plunge::testing::half_plane_segment(eta, xf(i), zf(k), xf(i), zf(k + 1), middle) > 0)
+        worst_face = std::fmax(worst_face, std::fabs(fx(i, j, k) - (zf(k) + middle * (zf(k + 1) - zf(k)))));
+      if (plunge::testing::half_plane_segment(eta, xf(i), zf(k), xf(i + 1), zf(k), middle) > 0)
+        worst_face = std::fmax(worst_face, std::fabs(fz(i, j, k) - (xf(i) + middle * (xf(i + 1) - xf(i)))));
+    }
+  std::cout << "[ bodies ] plane at 20 deg: " << cut << " cut cells, largest centroid error " << worst_cell
+            << " m (cells), " << worst_face << " m (faces), on 1 cm cells\n";
+  EXPECT_GT(cut, 20);
+  EXPECT_LT(worst_cell, 1e-12);  // round-off on 1 cm cells
+  EXPECT_LT(worst_face, 1e-12);
 }

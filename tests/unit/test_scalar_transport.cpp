@@ -13,6 +13,7 @@
 #include "kernels/projection.hpp"
 #include "solver/grid.hpp"
 #include "solver/scalar_transport.hpp"
+#include "tests/unit/half_plane.hpp"
 
 #include <gtest/gtest.h>
 
@@ -34,52 +35,6 @@ constexpr double kSpeed = 1.0;                                    // U [m/s], re
 
 double eta(double x, double z) { return kNormal[0] * (x - kOrigin[0]) + kNormal[1] * (z - kOrigin[1]); }
 double xi(double x, double z) { return kTangent[0] * x + kTangent[1] * z; }
-
-// Fraction of the segment from (x0, z0) to (x1, z1) on the fluid side (eta is linear along it),
-// and the parameter in [0, 1] of its open part's midpoint.
-double segment_open(double x0, double z0, double x1, double z1, double& middle) {
-  const double e0 = eta(x0, z0), e1 = eta(x1, z1);
-  middle = 0.5;
-  if (e0 >= 0 && e1 >= 0) return 1;
-  if (e0 <= 0 && e1 <= 0) return 0;
-  const double t = e0 / (e0 - e1);  // where eta = 0
-  middle = e0 > 0 ? 0.5 * t : 0.5 * (1 + t);
-  return e0 > 0 ? t : 1 - t;
-}
-
-// Centroid of the fluid part (eta > 0) of the rectangle [x0, x1] x [z0, z1]: the rectangle
-// clipped by the half-plane (Sutherland-Hodgman), then the polygon's centroid (exact, so that
-// a cut cell of 1e-6 of a cell still has its own). A rectangle with no fluid keeps its centre.
-void fluid_centroid(double x0, double x1, double z0, double z1, double xc, double zc, double& cx, double& cz) {
-  const double px[4] = {x0, x1, x1, x0}, pz[4] = {z0, z0, z1, z1};
-  std::vector<double> qx, qz;
-  for (int m = 0; m < 4; ++m) {
-    const int n = (m + 1) % 4;
-    const double em = eta(px[m], pz[m]), en = eta(px[n], pz[n]);
-    if (em > 0) qx.push_back(px[m]), qz.push_back(pz[m]);
-    if ((em > 0) != (en > 0)) {
-      const double t = em / (em - en);
-      qx.push_back(px[m] + t * (px[n] - px[m]));
-      qz.push_back(pz[m] + t * (pz[n] - pz[m]));
-    }
-  }
-  double area = 0, sx = 0, sz = 0;
-  for (size_t m = 0; m < qx.size(); ++m) {
-    const size_t n = (m + 1) % qx.size();
-    // Relative to the cell centre, so that a tiny polygon keeps its digits.
-    const double ax = qx[m] - xc, az = qz[m] - zc, bx = qx[n] - xc, bz = qz[n] - zc;
-    const double cross = ax * bz - bx * az;
-    area += cross;
-    sx += (ax + bx) * cross;
-    sz += (az + bz) * cross;
-  }
-  if (qx.size() < 3 || area == 0) {
-    cx = xc, cz = zc;
-    return;
-  }
-  cx = xc + sx / (3 * area);
-  cz = zc + sz / (3 * area);
-}
 
 Frame moving_frame() {
   Frame f;
@@ -127,7 +82,7 @@ struct CutSquare {
           const Real dist = eta(xc(i), zc(k));
           ff(i, j, k) = 1 - kernels::box_fraction_below_plane(-dist, n3, ww);
           const int flat = (i * nj + j) * nk + k;
-          fluid_centroid(xf(i), xf(i + 1), zf(k), zf(k + 1), xc(i), zc(k), centroid_x[flat], centroid_z[flat]);
+          plunge::testing::half_plane_centroid(eta, xf(i), xf(i + 1), zf(k), zf(k + 1), xc(i), zc(k), centroid_x[flat], centroid_z[flat]);
         }
     Kokkos::deep_copy(fluid_fraction, ff);
     for (int b = 0; b < 3; ++b) {
@@ -163,7 +118,7 @@ struct CutSquare {
               r[0] = xc(i), r[1] = 0, r[2] = zc(k);
             }
             double middle = 0.5;
-            ap(i, j, k) = c == 1 ? ff(i, 0, k) : segment_open(x0, z0, x1, z1, middle);
+            ap(i, j, k) = c == 1 ? ff(i, 0, k) : plunge::testing::half_plane_segment(eta, x0, z0, x1, z1, middle);
             fc(i, j, k) = t == 2 ? z0 + middle * (z1 - z0) : x0 + middle * (x1 - x0);
             const double rel = c == 0 ? kSpeed * kTangent[0] : (c == 2 ? kSpeed * kTangent[1] : 0.0);
             u(i, j, k) = frame.velocity_at(r, c) + rel;
