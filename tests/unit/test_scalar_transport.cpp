@@ -218,11 +218,13 @@ double manufactured_error(int n, double t_end) {
 }  // namespace
 
 TEST(ScalarTransport, ManufacturedSolutionOnAMovingCutCellGrid) {
-  // 64^2 to 256^2 cells (the wall cuts each grid differently, so the error's ratio wanders: the
-  // coarser pairs give 1.93 from 32^2 to 64^2 and 1.71 from 64^2 to 128^2). Without the cut
-  // cells' centroids (their values at the cell centres, the faces' at the face centres) the
-  // order is 0.6: the cells at the wall hold their inflow faces' values.
-  const double e1 = manufactured_error(64, 0.25), e2 = manufactured_error(128, 0.25), e3 = manufactured_error(256, 0.25);
+  // 64^2 to 256^2 cells to t = 0.125 s (16 to 64 steps; the flow carries the solution 8 to 32
+  // cells along the wall). The wall cuts each grid differently, so the error's ratio wanders:
+  // from 32^2 to 64^2 to 128^2 (to t = 0.25 s) it gave 1.93 and 1.71. Without the cut cells'
+  // centroids (their values at the cell centres, the faces' at the face centres) the order is
+  // 0.6: the cells at the wall hold their inflow faces' values.
+  const double t_end = 0.125;
+  const double e1 = manufactured_error(64, t_end), e2 = manufactured_error(128, t_end), e3 = manufactured_error(256, t_end);
   const double order_12 = std::log2(e1 / e2), order_23 = std::log2(e2 / e3);
   std::cout << "[ scalar ] manufactured solution, max-norm error on 64^2, 128^2, 256^2: " << e1 << ", " << e2 << ", "
             << e3 << "; order " << order_12 << ", " << order_23 << "\n";
