@@ -4,12 +4,20 @@
 #pragma once
 
 #include "kernels/types.hpp"
+#include "solver/axis_spec.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 
 namespace plunge::bench {
+
+// A uniform axis of n cells on [0, 1] m.
+inline solver::AxisSpec unit_axis(int n) {
+  solver::AxisSpec a;
+  a.lo = 0, a.hi = 1, a.cells = n;
+  return a;
+}
 
 // Triad bandwidth [bytes/s] measured in this run before the benchmarks start.
 double triad_bandwidth();

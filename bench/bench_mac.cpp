@@ -7,13 +7,7 @@
 namespace plunge::bench {
 
 namespace {
-solver::Grid cube(int n) {
-  solver::AxisSpec a;
-  a.lo = 0;
-  a.hi = 1;
-  a.cells = n;
-  return solver::Grid(a, a, a);
-}
+solver::Grid cube(int n) { return solver::Grid(unit_axis(n), unit_axis(n), unit_axis(n)); }
 
 void BM_Divergence(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

@@ -13,7 +13,7 @@ struct MomentumSetup {
   CellField rho, mu, p;
   kernels::MomentumInputs in;
   explicit MomentumSetup(int n, bool is_2d)
-      : grid(axis(n), is_2d ? axis(1) : axis(n), axis(n)),
+      : grid(unit_axis(n), is_2d ? unit_axis(1) : unit_axis(n), unit_axis(n)),
         u(grid.make_face_field("bench::u")),
         un(grid.make_face_field("bench::un")),
         unm1(grid.make_face_field("bench::unm1")),
@@ -37,11 +37,6 @@ struct MomentumSetup {
     for (int a = 0; a < 3; ++a) in.gravity[a] = 0;
     in.gravity[2] = -9.81;
     in.c0 = 1.5, in.c1 = -2, in.c2 = 0.5, in.inv_dt = 1e3, in.relax = 1, in.is_2d = is_2d;
-  }
-  static solver::AxisSpec axis(int n) {
-    solver::AxisSpec a;
-    a.lo = 0, a.hi = 1, a.cells = n;
-    return a;
   }
 };
 

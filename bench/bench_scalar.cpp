@@ -9,12 +9,6 @@
 namespace plunge::bench {
 
 namespace {
-solver::AxisSpec unit_axis(int n) {
-  solver::AxisSpec a;
-  a.lo = 0, a.hi = 1, a.cells = n;
-  return a;
-}
-
 struct ScalarSetup {
   solver::Grid grid;
   CellField phi, phi_k, phi_n, phi_nm1, gamma, rho, su, sp;

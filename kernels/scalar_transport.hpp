@@ -44,6 +44,7 @@
 // own colour that another thread is writing (the cell two along an axis has the same colour).
 #pragma once
 
+#include "kernels/bdf.hpp"
 #include "kernels/grid_metric.hpp"
 
 namespace plunge::kernels {
@@ -81,6 +82,11 @@ struct ScalarInputs {
   CutCentroids centroids;  // empty: all cells whole
   CellVectorField grad;    // with centroids: the least-squares gradient of phi_k (scalar_gradient)
 };
+
+// The step's time coefficients: BDF2 (BDF1 on a first step) over dt.
+inline void set_time_step(ScalarInputs& in, const BdfCoefficients& b, Real dt) {
+  in.c0 = b.c0, in.c1 = b.c1, in.c2 = b.c2, in.inv_dt = 1 / dt;
+}
 
 struct ScalarRow {
   Real ap;
@@ -188,8 +194,7 @@ KOKKOS_INLINE_FUNCTION ScalarRow scalar_row(const ScalarInputs& in, int i, int j
           const Real gp = in.diffusivity(i, j, k), gn = cell_value(in.diffusivity, nb);
           const Real gf = gp + gn > 0 ? 2 * gp * gn / (gp + gn) : Real(0);
           const int b = (a + 1) % 3, c = (a + 2) % 3;
-          const int idx_b = b == 0 ? i : (b == 1 ? j : k), idx_c = c == 0 ? i : (c == 1 ? j : k);
-          const Real area = g.width[b](idx_b) * g.width[c](idx_c);
+          const Real area = g.width[b](p[b]) * g.width[c](p[c]);
           const Real centres = s > 0 ? g.centre[a](p[a] + 1) - g.centre[a](p[a]) : g.centre[a](p[a]) - g.centre[a](p[a] - 1);
           if (is_cut(in, p) || is_cut(in, nb)) {
             // Along the line between the centroids, with its offset from the normal corrected

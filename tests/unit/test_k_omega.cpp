@@ -85,11 +85,11 @@ Decay decay(double k0, double omega0, double t_end, int steps) {
       kernels::turbulent_diffusivity(all, mu, mu_t, model.c.sigma_star, gamma_k);
       kernels::k_omega_sources(model, cells, src);
       kernels::ScalarInputs in_w = inputs(w_n, w_nm1, gamma_w, src.omega_u, src.omega_p);
-      in_w.c0 = b.c0, in_w.c1 = b.c1, in_w.c2 = b.c2, in_w.inv_dt = 1 / dt;
+      kernels::set_time_step(in_w, b, dt);
       transport.solve(in_w, w, fill);
       kernels::k_omega_sources(model, cells, src);  // k's destruction with the new omega
       kernels::ScalarInputs in_k = inputs(k_n, k_nm1, gamma_k, src.k_u, src.k_p);
-      in_k.c0 = b.c0, in_k.c1 = b.c1, in_k.c2 = b.c2, in_k.inv_dt = 1 / dt;
+      kernels::set_time_step(in_k, b, dt);
       transport.solve(in_k, k, fill);
       const double dk = std::fabs(kernels::max_abs(cells, k) - k_before) / k_before;
       const double dw = std::fabs(kernels::max_abs(cells, w) - w_before) / w_before;

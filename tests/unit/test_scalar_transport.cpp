@@ -177,42 +177,54 @@ double source(double x, double z, double t) {
   return -e * (ca + cb) - kSpeed * e * kA * std::sin(kA * xi(x, z)) + kGamma * e * (kA * kA * ca + kB * kB * cb);
 }
 
+// phi with its two history levels, a uniform Gamma and the transport's inputs on the cut square.
+struct CutTransport {
+  CellField phi, phi_n, phi_nm1, gamma;
+  kernels::ScalarInputs in;
+  CutTransport(const CutSquare& s, double diffusivity)
+      : phi(s.grid.make_cell_field("test::phi")),
+        phi_n(s.grid.make_cell_field("test::phi_n")),
+        phi_nm1(s.grid.make_cell_field("test::phi_nm1")),
+        gamma(s.grid.make_cell_field("test::gamma")) {
+    Kokkos::deep_copy(gamma, diffusivity);
+    in.g = s.grid.metric();
+    in.phi_n = phi_n, in.phi_nm1 = phi_nm1;
+    in.flux = s.flux, in.aperture = s.aperture, in.fluid_fraction = s.fluid_fraction, in.centroids = s.centroids;
+    in.diffusivity = gamma;
+    in.is_2d = 1;
+  }
+  // Step m of a constant dt: its BDF coefficients (BDF1 first) and the history moved on by one.
+  void begin_step(int m, double dt) {
+    kernels::set_time_step(in, kernels::BdfCoefficients::for_step(dt, dt, m == 0), dt);
+    Kokkos::deep_copy(phi_nm1, phi_n);
+    Kokkos::deep_copy(phi_n, phi);
+  }
+};
+
 // Max-norm error at t_end on n^2 cells, steps at a Courant number of 0.5.
 double manufactured_error(int n, double t_end) {
   CutSquare s(n);
-  const Grid& grid = s.grid;
-  CellField phi = grid.make_cell_field("test::phi"), phi_n = grid.make_cell_field("test::phi_n"),
-            phi_nm1 = grid.make_cell_field("test::phi_nm1"), gamma = grid.make_cell_field("test::gamma"),
-            su = grid.make_cell_field("test::su");
-  Kokkos::deep_copy(gamma, kGamma);
+  CutTransport run(s, kGamma);
+  const CellField su = s.grid.make_cell_field("test::su");
+  run.in.source_u = su;
   ScalarTransport::Options opt;
   opt.tolerance = 1e-12;
   opt.max_passes = 500;
-  ScalarTransport transport(grid, "test::mms", opt);
-  kernels::ScalarInputs in;
-  in.g = grid.metric();
-  in.phi_n = phi_n, in.phi_nm1 = phi_nm1;
-  in.flux = s.flux, in.aperture = s.aperture, in.fluid_fraction = s.fluid_fraction;
-  in.diffusivity = gamma, in.source_u = su;
-  in.centroids = s.centroids;
-  in.is_2d = 1;
+  ScalarTransport transport(s.grid, "test::mms", opt);
   const int steps = static_cast<int>(std::ceil(t_end / (0.5 / n / kSpeed)));
   const double dt = t_end / steps;
-  s.set(phi, [](double x, double z) { return exact(x, z, 0); }, false);
-  Kokkos::deep_copy(phi_n, phi);
+  s.set(run.phi, [](double x, double z) { return exact(x, z, 0); }, false);
+  Kokkos::deep_copy(run.phi_n, run.phi);
   for (int m = 0; m < steps; ++m) {
     const double t = (m + 1) * dt;
-    const kernels::BdfCoefficients b = kernels::BdfCoefficients::for_step(dt, dt, m == 0);
-    in.c0 = b.c0, in.c1 = b.c1, in.c2 = b.c2, in.inv_dt = 1 / dt;
-    Kokkos::deep_copy(phi_nm1, phi_n);
-    Kokkos::deep_copy(phi_n, phi);
+    run.begin_step(m, dt);
     s.set(su, [t](double x, double z) { return source(x, z, t); }, false);
-    const ScalarSolveStats st = transport.solve(in, phi, [&](const CellField& f) {
+    const ScalarSolveStats st = transport.solve(run.in, run.phi, [&](const CellField& f) {
       s.set(f, [t](double x, double z) { return exact(x, z, t); }, true);
     });
     EXPECT_TRUE(st.converged) << "step " << m << ": residual " << st.residual;
   }
-  return s.max_error(phi, [t_end](double x, double z) { return exact(x, z, t_end); });
+  return s.max_error(run.phi, [t_end](double x, double z) { return exact(x, z, t_end); });
 }
 
 }  // namespace
@@ -237,37 +249,26 @@ TEST(ScalarTransport, PassiveScalarIsConservedInAMovingCutCellGrid) {
   // crosses them; with the manufactured case's 1e-2 it reaches them at 1e-10), in the flux form:
   // sum phi V_f must stay what it was to round-off (the solve's tolerance is 1e-15).
   CutSquare s(64);
-  const Grid& grid = s.grid;
-  CellField phi = grid.make_cell_field("test::phi"), phi_n = grid.make_cell_field("test::phi_n"),
-            phi_nm1 = grid.make_cell_field("test::phi_nm1"), gamma = grid.make_cell_field("test::gamma");
-  Kokkos::deep_copy(gamma, 1e-3);
+  CutTransport run(s, 1e-3);
+  run.in.conservative = 1;
   ScalarTransport::Options opt;
   opt.tolerance = 1e-15;
   opt.max_passes = 2000;
-  ScalarTransport transport(grid, "test::blob", opt);
-  kernels::ScalarInputs in;
-  in.g = grid.metric();
-  in.phi_n = phi_n, in.phi_nm1 = phi_nm1;
-  in.flux = s.flux, in.aperture = s.aperture, in.fluid_fraction = s.fluid_fraction, in.centroids = s.centroids;
-  in.diffusivity = gamma;
-  in.conservative = 1;
-  in.is_2d = 1;
+  ScalarTransport transport(s.grid, "test::blob", opt);
   auto blob = [](double x, double z) { return std::exp(-(std::pow(x - 0.45, 2) + std::pow(z - 0.35, 2)) / 0.0025); };
-  s.set(phi, blob, false);
-  Kokkos::deep_copy(phi_n, phi);
-  const IndexBox cells = grid.range(Range::interior);
-  const double q0 = kernels::scalar_total(cells, grid.metric(), phi, s.fluid_fraction);
+  s.set(run.phi, blob, false);
+  Kokkos::deep_copy(run.phi_n, run.phi);
+  const IndexBox cells = s.grid.range(Range::interior);
+  auto total = [&] { return kernels::scalar_total(cells, s.grid.metric(), run.phi, s.fluid_fraction); };
+  const double q0 = total();
   const double dt = 0.5 / 64;
   double worst = 0;
   for (int m = 0; m < 20; ++m) {
-    const kernels::BdfCoefficients b = kernels::BdfCoefficients::for_step(dt, dt, m == 0);
-    in.c0 = b.c0, in.c1 = b.c1, in.c2 = b.c2, in.inv_dt = 1 / dt;
-    Kokkos::deep_copy(phi_nm1, phi_n);
-    Kokkos::deep_copy(phi_n, phi);
-    const ScalarSolveStats st = transport.solve(in, phi, [&](const CellField& f) { s.set(f, [](double, double) { return 0.0; }, true); });
+    run.begin_step(m, dt);
+    const ScalarSolveStats st =
+        transport.solve(run.in, run.phi, [&](const CellField& f) { s.set(f, [](double, double) { return 0.0; }, true); });
     EXPECT_TRUE(st.converged) << "step " << m << ": residual " << st.residual;
-    const double q = kernels::scalar_total(cells, grid.metric(), phi, s.fluid_fraction);
-    worst = std::fmax(worst, std::fabs(q - q0) / q0);
+    worst = std::fmax(worst, std::fabs(total() - q0) / q0);
   }
   std::cout << "[ scalar ] passive scalar over 20 steps: largest relative change of sum phi V_f " << worst << "\n";
   EXPECT_LT(worst, 1e-12);
