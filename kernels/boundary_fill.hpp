@@ -13,7 +13,9 @@
 namespace plunge::kernels {
 
 // How a cell scalar's ghosts are set.
-enum class CellGhost : int { mirror = 0, undisturbed_alpha = 1 };
+// How a cell scalar's ghosts are set: the interior mirrored (zero gradient), the undisturbed
+// water fraction, or a given field's own ghost values (the ambient turbulence of an inlet).
+enum class CellGhost : int { mirror = 0, undisturbed_alpha = 1, inflow_values = 2 };
 // How a face velocity component's ghosts and boundary faces are set.
 enum class VelocityGhost : int { wall_no_slip = 0, slip = 1, inlet = 2, outlet = 3 };
 
@@ -64,13 +66,15 @@ inline void undisturbed_water_fraction(const IndexBox& cells, const GridMetric& 
 }
 
 // Cell-scalar ghosts of one side. For undisturbed_alpha the ghost holds the fraction of the
-// ghost cell below the still-water level (inlets, and outlets for backflow).
+// ghost cell below the still-water level (inlets, and outlets for backflow); for inflow_values
+// the value `inflow_field` holds at the ghost.
 // With `boundary_flux` (the volume flux of the faces normal to the side, relative to the mesh)
 // the undisturbed value is taken only where the flow enters, and the interior is mirrored where it
 // leaves or runs along the boundary (an inlet-outlet condition): a far field that the grid slides
 // along then adds no spurious density gradient at the boundary.
 inline void fill_cell_ghosts(const GridMetric& metric, const CellField& f, int side, CellGhost kind,
-                             const LevelPlane& level, const View3& boundary_flux = View3()) {
+                             const LevelPlane& level, const View3& boundary_flux = View3(),
+                             const View3& inflow_field = View3()) {
   const GridMetric g = metric;
   const int d = side / 2, high = side % 2, ng = g.ng, n = g.n[d];
   int begin[3] = {0, 0, 0}, end[3];
@@ -80,6 +84,7 @@ inline void fill_cell_ghosts(const GridMetric& metric, const CellField& f, int s
   const int k_kind = static_cast<int>(kind);
   const LevelPlane plane = level;
   const bool has_flux = boundary_flux.data() != nullptr;
+  const View3 values = inflow_field;
   Kokkos::parallel_for(
       "bc::cell_ghosts", Policy3({begin[0], begin[1], begin[2]}, {end[0], end[1], end[2]}),
       KOKKOS_LAMBDA(int a0, int a1, int a2) {
@@ -100,6 +105,10 @@ inline void fill_cell_ghosts(const GridMetric& metric, const CellField& f, int s
         if (k_kind == static_cast<int>(CellGhost::undisturbed_alpha) && inflow) {
           // The undisturbed water column at the ghost cell's own height.
           f(idx[0], idx[1], idx[2]) = cell_fraction_below(g, plane, idx[0], idx[1], idx[2]);
+          return;
+        }
+        if (k_kind == static_cast<int>(CellGhost::inflow_values) && inflow) {
+          f(idx[0], idx[1], idx[2]) = values(idx[0], idx[1], idx[2]);
           return;
         }
         int src[3] = {idx[0], idx[1], idx[2]};

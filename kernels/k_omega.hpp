@@ -164,4 +164,60 @@ inline void turbulent_diffusivity(const IndexBox& box, const CellField& mu, cons
       });
 }
 
+// "k_omega::ambient_omega": omega = rho k / (mu r) from each cell's mixture rho and mu, so that
+// the ambient eddy viscosity is r times the molecular one in the air and in the water alike
+// (uniform `omega_given` instead when it is positive).
+inline void ambient_omega(const IndexBox& box, Real k, Real ratio, Real omega_given, const CellField& rho,
+                          const CellField& mu, const CellField& omega) {
+  Kokkos::parallel_for(
+      "k_omega::ambient_omega", policy(box), KOKKOS_LAMBDA(int i, int j, int kk) {
+        omega(i, j, kk) = omega_given > 0 ? omega_given : rho(i, j, kk) * k / (mu(i, j, kk) * ratio);
+      });
+}
+
+// "k_omega::floor": k and omega held at or above positive floors (the ambient values times a
+// small factor) in the fluid cells of `box`. The transport keeps both positive by construction
+// (implicit destruction, bounded convection, limited production), so the count returned, which
+// the history reports, should stay 0; a non-finite value is left for the divergence guard.
+inline long floor_turbulence(const IndexBox& box, const CellField& k, const CellField& omega,
+                             const CellField& fluid_fraction, Real k_floor, const CellField& omega_floor, Real factor) {
+  long raised = 0;
+  Kokkos::parallel_reduce(
+      "k_omega::floor", policy(box),
+      KOKKOS_LAMBDA(int i, int j, int kk, long& count) {
+        if (fluid_fraction.data() && fluid_fraction(i, j, kk) <= 0) return;
+        const Real wf = factor * omega_floor(i, j, kk);
+        const bool low_k = k(i, j, kk) < factor * k_floor, low_w = omega(i, j, kk) < wf;
+        if (low_k) k(i, j, kk) = factor * k_floor;
+        if (low_w) omega(i, j, kk) = wf;
+        if (low_k || low_w) ++count;
+      },
+      raised);
+  return raised;
+}
+
+// "k_omega::max_ratio": the largest mu_t / mu over the fluid cells of `box` with alpha >= 0.5
+// (the water), and over all fluid cells.
+struct ViscosityRatios {
+  Real water = 0, all = 0;
+};
+inline ViscosityRatios max_viscosity_ratios(const IndexBox& box, const CellField& mu_t, const CellField& mu,
+                                            const CellField& alpha, const CellField& fluid_fraction) {
+  ViscosityRatios out;
+  for (int water = 0; water < 2; ++water) {  // two reductions: Kokkos 3.4 takes one reducer
+    Real r = 0;
+    Kokkos::parallel_reduce(
+        "k_omega::max_ratio", policy(box),
+        KOKKOS_LAMBDA(int i, int j, int k, Real& m) {
+          if (fluid_fraction.data() && fluid_fraction(i, j, k) <= 0) return;
+          if (water && alpha(i, j, k) < Real(0.5)) return;
+          const Real v = mu_t(i, j, k) / mu(i, j, k);
+          if (v > m) m = v;
+        },
+        Kokkos::Max<Real>(r));
+    (water ? out.water : out.all) = r;
+  }
+  return out;
+}
+
 }  // namespace plunge::kernels

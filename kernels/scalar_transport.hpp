@@ -79,6 +79,10 @@ struct ScalarInputs {
   int conservative = 0;   // 1: the flux form (a passive scalar); 0: the advective form
   int bounded = 1;        // 1: the second-order face value clipped to its stencil's range
   int is_2d = 0;          // skip the y direction (one cell in y)
+  // Bit 2a + (high side) set: that side's boundary faces carry no diffusive flux (an outlet, whose
+  // far-field value enters by convection only where the flow comes in; with diffusion through it,
+  // the still water's round-off backflow would hold the cells under an open top at that value).
+  int adiabatic_sides = 0;
   CutCentroids centroids;  // empty: all cells whole
   CellVectorField grad;    // with centroids: the least-squares gradient of phi_k (scalar_gradient)
 };
@@ -188,7 +192,8 @@ KOKKOS_INLINE_FUNCTION ScalarRow scalar_row(const ScalarInputs& in, int i, int j
         row.anb[2 * a + (s > 0)] += -out;
         row.src -= out * face_correction(in, p, a, s, false);
       }
-      if (in.diffusivity.data()) {
+      const bool boundary = nb[a] < g.ng || nb[a] >= g.ng + g.n[a];
+      if (in.diffusivity.data() && !(boundary && ((in.adiabatic_sides >> (2 * a + (s > 0))) & 1))) {
         const Real open = face_open(in, a, f[0], f[1], f[2]);
         if (open > 0 && !is_solid(in, nb)) {
           const Real gp = in.diffusivity(i, j, k), gn = cell_value(in.diffusivity, nb);

@@ -32,6 +32,8 @@ BodyMotion::BodyMotion(const Grid& grid, const Case& c, const CellField& fluid_f
   const bodies::RigidTransform place =
       bodies::RigidTransform::pitched(b.pitch_deg, b.position[0], b.position[1], b.position[2]);
   bodies::CutCellOptions options;
+  // The turbulence model's transport takes the cut cells' centroids (second order at the wall).
+  options.centroids = c.turbulence.model == TurbulenceModel::k_omega;
   if (b.type == BodyType::none) {
     // A grid moving without a body (prescribed motion only): nothing is cut.
   } else if (b.type == BodyType::stl) {

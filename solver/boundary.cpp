@@ -30,6 +30,14 @@ void BoundaryConditions::fill_alpha(const CellField& alpha, const FaceField& flu
   }
 }
 
+void BoundaryConditions::fill_turbulence(const CellField& f, const CellField& ambient, const FaceField& flux) const {
+  for (int s = 0; s < 6; ++s) {
+    const bool open = kinds_[s] == BoundaryKind::velocity_inlet || kinds_[s] == BoundaryKind::pressure_outlet;
+    kernels::fill_cell_ghosts(grid_.metric(), f, s, open ? CellGhost::inflow_values : CellGhost::mirror, plane_,
+                              flux[s / 2], ambient);
+  }
+}
+
 void BoundaryConditions::fill_mirror(const CellField& f) const {
   for (int s = 0; s < 6; ++s) kernels::fill_cell_ghosts(grid_.metric(), f, s, CellGhost::mirror, plane_);
 }

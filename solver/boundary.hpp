@@ -7,6 +7,8 @@
 //  velocity_inlet    given (still water: 0) given                  undisturbed level     Neumann
 //  pressure_outlet   from continuity        zero gradient          undisturbed level     Dirichlet p' = 0
 //                                                                   (used on backflow)    (p = hydrostatic)
+// k and omega (fill_turbulence): zero gradient on walls and symmetry planes (the wall's omega
+// comes in through the wall treatment), the ambient values on inlets and on outlets' backflow.
 #pragma once
 
 #include "kernels/boundary_fill.hpp"
@@ -24,6 +26,9 @@ class BoundaryConditions {
   // `flux`: the face volume fluxes relative to the mesh (inlet-outlet switch on open sides); an
   // empty field takes the undisturbed value on every open side.
   void fill_alpha(const CellField& alpha, const FaceField& flux = FaceField()) const;
+  // A transported turbulence quantity (k, omega): mirror on walls and symmetry planes; on inlets,
+  // and on outlets where the flux enters, `ambient`'s ghost values (an inlet-outlet condition).
+  void fill_turbulence(const CellField& f, const CellField& ambient, const FaceField& flux) const;
   // Mixture properties and other cell scalars: mirror on every side.
   void fill_mirror(const CellField& f) const;
   // Velocity ghosts and wall/inlet boundary faces; outlet boundary faces are left as they are.

@@ -36,7 +36,7 @@ const char* to_string(BodyType t) {
   }
   return "?";
 }
-const char* to_string(TurbulenceModel) { return "laminar"; }
+const char* to_string(TurbulenceModel m) { return m == TurbulenceModel::laminar ? "laminar" : "k_omega"; }
 const char* to_string(HricVariant v) { return v == HricVariant::standard ? "standard" : "modified"; }
 const char* to_string(VofMode m) { return m == VofMode::transport ? "transport" : "undisturbed"; }
 const char* to_string(VofScheme s) { return s == VofScheme::hric ? "hric" : "plic"; }
@@ -701,7 +701,17 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
   }
   {
     TableReader t = top.sub("turbulence");
-    c.turbulence.model = t.choice("model", c.turbulence.model, std::array<TurbulenceModel, 1>{TurbulenceModel::laminar});
+    Turbulence& tu = c.turbulence;
+    tu.model = t.choice("model", tu.model, std::array<TurbulenceModel, 2>{TurbulenceModel::laminar, TurbulenceModel::k_omega});
+    tu.intensity = t.number("intensity", tu.intensity, 0, 1, true);
+    tu.viscosity_ratio = t.number("viscosity_ratio", tu.viscosity_ratio, 0, 1e6, true);
+    if (t.node("reference_velocity")) tu.reference_velocity = t.number("reference_velocity", 0, 0, huge, true);
+    if (t.node("k")) tu.k = t.number("k", 0, 0, huge, true);
+    if (t.node("omega")) tu.omega = t.number("omega", 0, 0, huge, true);
+    if (tu.model == TurbulenceModel::k_omega && !(ambient_tke(c) > 0))
+      t.fail_at(t.node("model"), "model",
+                "= \"k_omega\" needs an ambient turbulence: the body does not move at the start, so give "
+                "reference_velocity [m/s] (k = 1.5 (intensity reference_velocity)^2) or k [m^2/s^2]");
     t.finish();
   }
   {
@@ -757,6 +767,21 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
   }
   top.finish();
   return c;
+}
+
+double ambient_tke(const Case& c) {
+  const Turbulence& t = c.turbulence;
+  if (t.k) return *t.k;
+  double u = 0;
+  if (t.reference_velocity) {
+    u = *t.reference_velocity;
+  } else if (c.motion.mode != MotionMode::fixed) {
+    // The body's initial speed (v0, where given, replaces velocity's z).
+    const double w = c.motion.v0 ? *c.motion.v0 : c.motion.velocity[2];
+    u = std::sqrt(c.motion.velocity[0] * c.motion.velocity[0] + c.motion.velocity[1] * c.motion.velocity[1] + w * w);
+  }
+  const double fluctuation = t.intensity * u;
+  return 1.5 * fluctuation * fluctuation;
 }
 
 namespace {

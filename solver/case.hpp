@@ -104,14 +104,22 @@ struct TimeControl {
   std::optional<double> end_at_depth;
 };
 
-// The turbulence model. Laminar only for now: the paper's standard k-omega is planned; a case
-// that pins "laminar" keeps its results when k-omega becomes available.
-enum class TurbulenceModel { laminar };
+// The turbulence model (docs/turbulence.md): laminar, or the paper's standard k-omega (Wilcox
+// 1998). The default stays laminar until the model is validated on walls; a case that pins
+// `model` keeps its results whatever the default becomes.
+enum class TurbulenceModel { laminar, k_omega };
 const char* to_string(TurbulenceModel m);
 struct Turbulence {
   TurbulenceModel model = TurbulenceModel::laminar;
+  // The ambient (initial, inflow, backflow) turbulence: k = 1.5 (intensity U_ref)^2 and
+  // omega = rho k / (mu viscosity_ratio) with each cell's own mixture rho and mu, or k and omega
+  // given directly. Fluent's defaults: 5% intensity, viscosity ratio 10.
+  double intensity = 0.05;
+  double viscosity_ratio = 10;
+  std::optional<double> reference_velocity;  // m/s; default: the body's initial speed
+  std::optional<double> k;                   // m^2/s^2, replaces the intensity's
+  std::optional<double> omega;               // 1/s, replaces the viscosity ratio's (uniform)
 };
-
 enum class PressureSolverKind { jacobi_pcg, mg_pcg };
 const char* to_string(PressureSolverKind k);
 
@@ -195,6 +203,9 @@ struct Case {
   SolverControl solver;
   Output output;
 };
+
+// The ambient k of a case [m^2/s^2] (Turbulence::k, or from the intensity and the reference velocity).
+double ambient_tke(const Case& c);
 
 // Parses a case. `source_name` is used in messages. Throws CaseError naming file:line and key.
 // A relative [body] file is taken relative to `case_dir` when it is given (load_case gives the

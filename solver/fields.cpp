@@ -2,18 +2,20 @@
 
 namespace plunge::solver {
 
-FlowFields::FlowFields(const Grid& grid)
+FlowFields::FlowFields(const Grid& grid, bool turbulent)
     : alpha(grid.make_cell_field("fields::alpha")),
       pressure(grid.make_cell_field("fields::pressure")),
       density(grid.make_cell_field("fields::density")),
       viscosity(grid.make_cell_field("fields::viscosity")),
-      tke(grid.make_cell_field("fields::tke")),
-      omega(grid.make_cell_field("fields::omega")),
-      eddy_viscosity(grid.make_cell_field("fields::eddy_viscosity")),
       fluid_fraction(grid.make_cell_field("fields::fluid_fraction")),
       velocity(grid.make_face_field("fields::velocity")),
       velocity_old(grid.make_face_field("fields::velocity_old")),
       aperture(grid.make_face_field("fields::aperture")) {
+  if (turbulent) {
+    tke = grid.make_cell_field("fields::tke");
+    omega = grid.make_cell_field("fields::omega");
+    eddy_viscosity = grid.make_cell_field("fields::eddy_viscosity");
+  }
   Kokkos::deep_copy(fluid_fraction, 1.0);
   Kokkos::deep_copy(aperture.x, 1.0);
   Kokkos::deep_copy(aperture.y, 1.0);
@@ -21,14 +23,15 @@ FlowFields::FlowFields(const Grid& grid)
 }
 
 std::vector<FlowFields::NamedCell> FlowFields::cell_fields() const {
-  return {{"alpha", alpha, "-"},
-          {"p", pressure, "Pa"},
-          {"density", density, "kg/m^3"},
-          {"viscosity", viscosity, "Pa s"},
-          {"k", tke, "m^2/s^2"},
-          {"omega", omega, "1/s"},
-          {"mu_t", eddy_viscosity, "Pa s"},
-          {"fluid_fraction", fluid_fraction, "-"}};
+  std::vector<NamedCell> out{
+      {"alpha", alpha, "-"}, {"p", pressure, "Pa"}, {"density", density, "kg/m^3"}, {"viscosity", viscosity, "Pa s"}};
+  if (turbulent()) {
+    out.push_back({"k", tke, "m^2/s^2"});
+    out.push_back({"omega", omega, "1/s"});
+    out.push_back({"mu_t", eddy_viscosity, "Pa s"});
+  }
+  out.push_back({"fluid_fraction", fluid_fraction, "-"});
+  return out;
 }
 
 std::vector<FlowFields::NamedFace> FlowFields::face_fields() const {

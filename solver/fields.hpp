@@ -15,17 +15,20 @@ struct FlowFields {
   CellField pressure;        // p [Pa]
   CellField density;         // mixture density, eq (10) [kg/m^3]
   CellField viscosity;       // mixture dynamic viscosity, eq (10) [Pa s]
-  CellField tke;             // k [m^2/s^2]
-  CellField omega;           // specific dissipation [1/s]
-  CellField eddy_viscosity;  // mu_t [Pa s]
+  CellField tke;             // k [m^2/s^2]            } with a turbulence model only
+  CellField omega;           // specific dissipation [1/s] } (empty when laminar)
+  CellField eddy_viscosity;  // mu_t [Pa s]            }
   CellField fluid_fraction;  // cut-cell fluid volume fraction (1: no body in the cell) [-]
   FaceField velocity;        // absolute velocity, components in grid axes [m/s]
   FaceField velocity_old;    // the velocity one step back (BDF2's u^{n-1}) [m/s]
   FaceField aperture;        // open-area fraction of each face [-]
 
-  explicit FlowFields(const Grid& grid);
+  // `turbulent`: allocate k, omega and mu_t (a turbulence model computes them).
+  explicit FlowFields(const Grid& grid, bool turbulent = false);
+  bool turbulent() const { return tke.data() != nullptr; }
 
-  // Named views for output and checkpoints (name, view, unit).
+  // Named views for output and checkpoints (name, view, unit): k, omega and mu_t only when
+  // computed.
   struct NamedCell { std::string name; CellField view; std::string unit; };
   struct NamedFace { std::string name; FaceField view; std::string unit; };
   std::vector<NamedCell> cell_fields() const;

@@ -51,6 +51,15 @@ FlowSolver::FlowSolver(const Grid& grid, const Case& c, FlowFields& fields)
     options.setup_every_solve = false;  // the coarse operators are rebuilt once a step (beta changes with rho)
     multigrid_ = std::make_unique<MultigridPcg>(grid, options);
   }
+  if (c.turbulence.model == TurbulenceModel::k_omega) {
+    if (!fields.turbulent())
+      throw std::invalid_argument("FlowSolver: [turbulence] model = \"k_omega\" needs FlowFields with k, omega and mu_t");
+    turbulence_ = std::make_unique<KOmegaModel>(grid, c, fields);
+  }
+}
+
+void FlowSolver::set_cut_centroids(const kernels::CutCentroids& centroids) {
+  if (turbulence_) turbulence_->set_centroids(centroids);
 }
 
 void FlowSolver::set_body(const EmbeddedBody& body, const CellField& vof_fraction, BodyCoupling* coupling) {
@@ -65,7 +74,8 @@ kernels::BodyLoads FlowSolver::loads(const Frame& frame, kernels::BodyLoads* vis
                                                      f_.pressure, coupling_->centre_of_mass());
   const kernels::BodyLoads v =
       kernels::viscous_loads(grid_.metric(), body_.count, body_.cells, body_.area_vector, body_.centroid, f_.velocity,
-                             f_.viscosity, frame, grid_.is_2d() ? 1 : 0, coupling_->centre_of_mass());
+                             turbulence_ ? turbulence_->effective_viscosity() : f_.viscosity, frame,
+                             grid_.is_2d() ? 1 : 0, coupling_->centre_of_mass());
   for (int a = 0; a < 3; ++a) {
     total.force[a] += v.force[a];
     total.moment[a] += v.moment[a];
@@ -110,6 +120,7 @@ void FlowSolver::update_gravity_density() {
 void FlowSolver::initialise() {
   bc_.fill_alpha(f_.alpha);
   update_mixture_properties();
+  if (turbulence_) turbulence_->initialise();
   kernels::discrete_hydrostatic_pressure(grid_.metric(), f_.pressure, f_.density, gravity_.gravity[2],
                                          bc_.is_outlet(5) ? 1 : 0, bc_.outlet_pressure(5), gravity_.rho_g.z);
   bc_.fill_velocity(f_.velocity);
@@ -193,10 +204,12 @@ StepStats FlowSolver::step(double dt, double dt_previous, bool first) {
   Frame frame = predict_body(dt);
   advance_interface(dt, st);
   update_mixture_properties();
+  if (turbulence_) turbulence_->update_viscosity();  // mu_t = rho k / omega with the new rho
   const kernels::PoissonOperator op = assemble_pressure_operator(st);
   if (coupling_) update_fluid_response(op, st);
-  simple_loop(dt, BdfCoefficients::for_step(dt, dt_previous, first), op, frame, st);
-  update_turbulence(dt);
+  const BdfCoefficients bdf = BdfCoefficients::for_step(dt, dt_previous, first);
+  simple_loop(dt, bdf, op, frame, st);
+  update_turbulence(dt, bdf, frame, st);
   finish_step(dt, frame, st);
   return st;
 }
@@ -347,7 +360,7 @@ kernels::MomentumInputs FlowSolver::momentum_inputs(double dt, const BdfCoeffici
   in.un = w.u_n;
   in.unm1 = f_.velocity_old;
   in.rho = f_.density;
-  in.mu = f_.viscosity;
+  in.mu = turbulence_ ? turbulence_->effective_viscosity() : f_.viscosity;  // mu + mu_t: the full stress
   in.p = f_.pressure;
   in.rho_old = w.density_old;
   for (int a = 0; a < 3; ++a) in.gravity[a] = gravity_.gravity[a];
@@ -423,9 +436,13 @@ bool FlowSolver::update_body(double dt, Frame& frame, StepStats& st) {
   return st.body_residual < case_.solver.outer_tolerance;
 }
 
-void FlowSolver::update_turbulence(double) {
-  // Laminar: mu_t = 0. The k-omega model (issue 18) transports k and omega here, with the
-  // step's final velocity, and updates the viscosity that the next step's momentum sees.
+void FlowSolver::update_turbulence(double dt, const BdfCoefficients& bdf, const Frame& frame, StepStats& st) {
+  if (!turbulence_) return;
+  // k and omega ride the flow relative to the mesh, as alpha does (the end-of-step frame: the
+  // velocity is the end-of-step one).
+  compute_fluxes(f_.velocity, work_.flux, frame);
+  st.turbulence = turbulence_->advance(dt, bdf, work_.flux, bc_);
+  st.turbulent = true;
 }
 
 void FlowSolver::finish_step(double dt, const Frame& frame, StepStats& st) {

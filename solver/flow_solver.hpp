@@ -11,7 +11,8 @@
 //         Jacobi-PCG), u^{k+1} = u* - (dt/c0)(1/rho_f) grad p' (divergence-free) and
 //         p^{k+1} = p^k + relaxation p';
 //      c. update_body: loads on the body and its 6-DOF update, the mesh motion with it;
-//   5. update_turbulence: k and omega (laminar until the turbulence model exists);
+//   5. update_turbulence: k and omega with the step's final velocity, and mu_t for the next
+//      step's momentum ([turbulence] model = "k_omega", solver/turbulence.hpp);
 //   6. finish_step: u^{n-1}, continuity residual and Courant number; histories and output
 //      follow in solver/simulation.cpp.
 // With max_outer = 1 a step is a projection method (incremental pressure correction).
@@ -25,6 +26,7 @@
 #include "solver/fields.hpp"
 #include "solver/multigrid.hpp"
 #include "solver/pressure_solver.hpp"
+#include "solver/turbulence.hpp"
 #include "solver/vof_transport.hpp"
 
 #include <memory>
@@ -77,6 +79,8 @@ struct StepStats {
   double body_residual = 0;        // relative change of the body's acceleration, last outer iteration
   int response_solves = 0;         // Poisson solves for the fluid response (update_fluid_response)
   int response_iterations = 0;     // their CG iterations
+  bool turbulent = false;          // a turbulence model ran (then `turbulence` holds its numbers)
+  TurbulenceStats turbulence;
 };
 
 using kernels::BdfCoefficients;  // the time derivative of the step (kernels/bdf.hpp)
@@ -116,6 +120,8 @@ class FlowSolver {
 
   // A body moving the mesh (optional; set before initialise()). The coupling outlives the solver.
   void set_body(const EmbeddedBody& body, const CellField& vof_fraction, BodyCoupling* coupling);
+  // The cut cells' centroids, for the turbulence model's transport (empty: whole cells).
+  void set_cut_centroids(const kernels::CutCentroids& centroids);
   // Discrete hydrostatic pressure for the initial alpha, boundary ghosts, mixture properties.
   void initialise();
   // Advances the fields from t to t + dt; `first` selects BDF1 (no u^{n-1} yet). The phases, in
@@ -176,8 +182,11 @@ class FlowSolver {
   // 4c. Loads on the body and its end-of-step motion for the next outer iteration; returns
   //     whether the body's acceleration has converged (true without a body).
   bool update_body(double dt, Frame& frame, StepStats& st);
-  // 5. Turbulence after the outer loop (k and omega; the run is laminar until the model exists).
-  void update_turbulence(double dt);
+  // 5. Turbulence after the outer loop: k and omega with the step's final velocity relative to
+  //    the end-of-step mesh, and mu_t for the next step (nothing when laminar).
+  void update_turbulence(double dt, const BdfCoefficients& bdf, const Frame& frame, StepStats& st);
+  // The k-omega model (null when laminar): its history levels go into a checkpoint.
+  const KOmegaModel* turbulence() const { return turbulence_.get(); }
   // 6. Bookkeeping: u^{n-1}, the continuity residual and the Courant number of the new field.
   void finish_step(double dt, const Frame& frame, StepStats& st);
 
@@ -200,6 +209,7 @@ class FlowSolver {
   VofTransport vof_;
   PressureSolver pressure_;
   std::unique_ptr<MultigridPcg> multigrid_;  // when [solver] pressure_solver = "mg_pcg"
+  std::unique_ptr<KOmegaModel> turbulence_;  // when [turbulence] model = "k_omega"
   PoissonOperatorStorage poisson_storage_;
   StepWorkspace work_;
   OutletPressures outlets_;

@@ -33,7 +33,7 @@ std::string cut_cell_summary(const bodies::CutCellGeometry& geo) {
 }  // namespace
 
 Simulation::Simulation(const Case& c)
-    : case_(c), grid_(c.axis[0], c.axis[1], c.axis[2]), fields_(grid_) {}
+    : case_(c), grid_(c.axis[0], c.axis[1], c.axis[2]), fields_(grid_, c.turbulence.model == TurbulenceModel::k_omega) {}
 
 CaseCheck Simulation::check(const Case& c) {
   CaseCheck r;
@@ -83,6 +83,7 @@ void Simulation::initialise() {
     const CellField vof_fraction =
         body_->geometry().vof_fraction.data() ? body_->geometry().vof_fraction : fields_.fluid_fraction;
     flow_->set_body(body_->embedded(), vof_fraction, body_.get());
+    flow_->set_cut_centroids(body_->geometry().centroids);
     pose_ = body_->grid_pose();
   }
   flow_->initialise();
@@ -269,7 +270,7 @@ void Simulation::track_peak(const StepStats& st) {
   loop_.peak_value = value;
   loop_.peak_time = time_;
   loop_.peak_step = step_;
-  if (!peak_fields_) peak_fields_ = std::make_unique<FlowFields>(grid_);
+  if (!peak_fields_) peak_fields_ = std::make_unique<FlowFields>(grid_, fields_.turbulent());
   const auto from_cells = fields_.cell_fields(), to_cells = peak_fields_->cell_fields();
   for (size_t m = 0; m < from_cells.size(); ++m) Kokkos::deep_copy(to_cells[m].view, from_cells[m].view);
   const auto from_faces = fields_.face_fields(), to_faces = peak_fields_->face_fields();
@@ -327,6 +328,16 @@ HistoryRow Simulation::history_row(const StepStats& st, double dt, double volume
       .add("continuity_residual", "-", st.continuity_residual)
       .add("wall_pressure_seconds", "s", st.pressure_seconds)
       .add("wall_step_seconds", "s", st.step_seconds);
+  if (fields_.turbulent()) {
+    // The k-omega phase (solver/turbulence.hpp): the columns are there from the first row on.
+    const TurbulenceStats& t = st.turbulence;
+    row.add("mu_t_ratio_water_max", "-", t.max_ratio_water)
+        .add("mu_t_ratio_max", "-", t.max_ratio)
+        .add("turbulence_passes", "-", double(t.passes))
+        .add("turbulence_limited_cells", "-", double(t.limited_cells))
+        .add("turbulence_floored_cells", "-", double(t.floored_cells))
+        .add("wall_turbulence_seconds", "s", t.seconds);
+  }
   if (body_) {
     const std::vector<double> probes = body_->probe_pressures(fields_.pressure);
     for (size_t n = 0; n < probes.size(); ++n) row.add("p_" + body_->probe_names()[n], "Pa", probes[n]);
@@ -352,6 +363,8 @@ std::string joined(const std::vector<std::string>& keys) {
 }
 
 const char* outlet_held_name = "outlet_pressure_held";
+const char* tke_old_name = "tke_old";      // k^{n-1}, BDF2's history of k
+const char* omega_old_name = "omega_old";  // omega^{n-1}
 std::string response_name(int j) { return "response_potential_" + std::to_string(j); }
 }  // namespace
 
@@ -368,6 +381,10 @@ CheckpointMeta Simulation::checkpoint_meta(const History* history, const Snapsho
   m.extra_faces.push_back({outlet_held_name, flow_->outlet_pressure_held(), "Pa"});
   for (int j = 0; j < 6; ++j)
     if (flow_->response_potential(j).data()) m.extra_cells.push_back({response_name(j), flow_->response_potential(j), "-"});
+  if (const KOmegaModel* t = flow_->turbulence()) {
+    m.extra_cells.push_back({tke_old_name, t->tke_old(), "m^2/s^2"});
+    m.extra_cells.push_back({omega_old_name, t->omega_old(), "1/s"});
+  }
   if (body_) {
     m.has_body = true;
     m.body = body_->rigid_body().memory();
@@ -401,6 +418,10 @@ CheckpointMeta Simulation::restore(const std::string& run_dir) {
     const std::array<bool, 6> motions = body_->response_motions(grid_.is_2d());
     for (int j = 0; j < 6; ++j)
       if (motions[j]) cells.push_back({response_name(j), flow_->response_potential_storage(j), "-"});
+  }
+  if (const KOmegaModel* t = flow_->turbulence()) {
+    cells.push_back({tke_old_name, t->tke_old(), "m^2/s^2"});
+    cells.push_back({omega_old_name, t->omega_old(), "1/s"});
   }
   const std::vector<FlowFields::NamedFace> faces{{outlet_held_name, flow_->outlet_pressure_held(), "Pa"}};
   // The case first: a changed grid would otherwise be reported as a mismatched field.

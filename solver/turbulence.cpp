@@ -1,0 +1,134 @@
+#include "solver/turbulence.hpp"
+
+#include "kernels/projection.hpp"
+#include "solver/printable.hpp"
+
+#include <Kokkos_Timer.hpp>
+
+#include <cmath>
+
+namespace plunge::solver {
+
+namespace {
+// k and omega never fall below this fraction of their ambient values: far below any value the
+// transport reaches (decay from the ambient takes omega t ~ 1e9 to get there), so the floor only
+// catches a defect, and counts it.
+constexpr Real floor_factor = 1e-10;
+// Newton iterations on the sources per step (solver/turbulence.hpp: two keep second order).
+constexpr int source_iterations = 2;
+}  // namespace
+
+KOmegaModel::KOmegaModel(const Grid& grid, const Case& c, FlowFields& fields)
+    : grid_(grid), f_(fields), k_ambient_(ambient_tke(c)), omega_given_(c.turbulence.omega.value_or(0)),
+      viscosity_ratio_(c.turbulence.viscosity_ratio), transport_(grid, "k_omega", ScalarTransport::Options()) {
+  auto cell = [&](const char* name) { return grid.make_cell_field(name); };
+  k_old_ = cell("k_omega::k_old");
+  omega_old_ = cell("k_omega::omega_old");
+  k_n_ = cell("k_omega::k_n");
+  omega_n_ = cell("k_omega::omega_n");
+  omega_ambient_ = cell("k_omega::omega_ambient");
+  k_ambient_field_ = cell("k_omega::k_ambient");
+  gamma_k_ = cell("k_omega::gamma_k");
+  gamma_omega_ = cell("k_omega::gamma_omega");
+  mu_eff_ = cell("k_omega::mu_eff");
+  sources_ = {cell("k_omega::k_u"), cell("k_omega::k_p"), cell("k_omega::omega_u"), cell("k_omega::omega_p")};
+  Kokkos::deep_copy(k_ambient_field_, k_ambient_);
+}
+
+void KOmegaModel::initialise() {
+  const IndexBox all = grid_.range(Range::with_ghosts);
+  kernels::ambient_omega(all, k_ambient_, viscosity_ratio_, omega_given_, f_.density, f_.viscosity, omega_ambient_);
+  Kokkos::deep_copy(f_.tke, k_ambient_);
+  Kokkos::deep_copy(f_.omega, omega_ambient_);
+  Kokkos::deep_copy(k_old_, f_.tke);
+  Kokkos::deep_copy(omega_old_, f_.omega);
+  update_viscosity();
+}
+
+void KOmegaModel::update_viscosity() {
+  const IndexBox all = grid_.range(Range::with_ghosts);
+  kernels::ambient_omega(all, k_ambient_, viscosity_ratio_, omega_given_, f_.density, f_.viscosity, omega_ambient_);
+  kernels::eddy_viscosity(all, f_.tke, f_.omega, f_.density, f_.fluid_fraction, f_.eddy_viscosity);
+  kernels::turbulent_diffusivity(all, f_.viscosity, f_.eddy_viscosity, 1, mu_eff_);
+}
+
+kernels::ScalarInputs KOmegaModel::transport_inputs(const CellField& phi_n, const CellField& phi_nm1,
+                                                    const CellField& gamma, const CellField& su, const CellField& sp,
+                                                    const FaceField& flux) const {
+  kernels::ScalarInputs in;
+  in.g = grid_.metric();
+  in.phi_n = phi_n;
+  in.phi_nm1 = phi_nm1;
+  in.flux = flux;
+  in.aperture = f_.aperture;
+  in.fluid_fraction = f_.fluid_fraction;
+  in.diffusivity = gamma;
+  in.capacity = f_.density;
+  in.source_u = su;
+  in.source_p = sp;
+  in.is_2d = grid_.is_2d() ? 1 : 0;
+  in.centroids = centroids_;
+  in.adiabatic_sides = adiabatic_sides_;
+  return in;
+}
+
+TurbulenceStats KOmegaModel::advance(double dt, const kernels::BdfCoefficients& bdf, const FaceField& relative_flux,
+                                     const BoundaryConditions& bc) {
+  ProfilingRegion region("plunge::turbulence");
+  Kokkos::Timer timer;
+  TurbulenceStats st;
+  const IndexBox cells = grid_.range(Range::interior), all = grid_.range(Range::with_ghosts);
+  Kokkos::deep_copy(k_n_, f_.tke);
+  Kokkos::deep_copy(omega_n_, f_.omega);
+  adiabatic_sides_ = 0;
+  for (int side = 0; side < 6; ++side)
+    if (bc.is_outlet(side)) adiabatic_sides_ |= 1 << side;
+  auto fill_k = [&](const CellField& k) { bc.fill_turbulence(k, k_ambient_field_, relative_flux); };
+  auto fill_omega = [&](const CellField& w) { bc.fill_turbulence(w, omega_ambient_, relative_flux); };
+
+  kernels::KOmegaInputs model;
+  model.g = grid_.metric();
+  model.velocity = f_.velocity;
+  model.k = f_.tke;
+  model.omega = f_.omega;
+  model.rho = f_.density;
+  model.mu_t = f_.eddy_viscosity;
+  model.fluid_fraction = f_.fluid_fraction;
+  model.c = constants_;
+  model.is_2d = grid_.is_2d() ? 1 : 0;
+  for (int it = 0; it < source_iterations; ++it) {
+    fill_k(f_.tke);
+    fill_omega(f_.omega);
+    kernels::eddy_viscosity(all, f_.tke, f_.omega, f_.density, f_.fluid_fraction, f_.eddy_viscosity);
+    kernels::turbulent_diffusivity(all, f_.viscosity, f_.eddy_viscosity, constants_.sigma, gamma_omega_);
+    kernels::turbulent_diffusivity(all, f_.viscosity, f_.eddy_viscosity, constants_.sigma_star, gamma_k_);
+    kernels::k_omega_sources(model, cells, sources_);
+    kernels::ScalarInputs in_w =
+        transport_inputs(omega_n_, omega_old_, gamma_omega_, sources_.omega_u, sources_.omega_p, relative_flux);
+    kernels::set_time_step(in_w, bdf, dt);
+    const ScalarSolveStats sw = transport_.solve(in_w, f_.omega, fill_omega);
+    // k's destruction with the new omega (and the production limiter with it).
+    st.limited_cells = kernels::k_omega_sources(model, cells, sources_);
+    kernels::ScalarInputs in_k = transport_inputs(k_n_, k_old_, gamma_k_, sources_.k_u, sources_.k_p, relative_flux);
+    kernels::set_time_step(in_k, bdf, dt);
+    const ScalarSolveStats sk = transport_.solve(in_k, f_.tke, fill_k);
+    st.passes += sw.passes + sk.passes;
+    st.converged = st.converged && sw.converged && sk.converged;
+  }
+  st.floored_cells = kernels::floor_turbulence(cells, f_.tke, f_.omega, f_.fluid_fraction, k_ambient_,
+                                               omega_ambient_, floor_factor);
+  fill_k(f_.tke);
+  fill_omega(f_.omega);
+  Kokkos::deep_copy(k_old_, k_n_);
+  Kokkos::deep_copy(omega_old_, omega_n_);
+  update_viscosity();
+  const kernels::ViscosityRatios r =
+      kernels::max_viscosity_ratios(cells, f_.eddy_viscosity, f_.viscosity, f_.alpha, f_.fluid_fraction);
+  st.max_ratio_water = r.water;
+  st.max_ratio = r.all;
+  Kokkos::fence();
+  st.seconds = timer.seconds();
+  return st;
+}
+
+}  // namespace plunge::solver
