@@ -16,8 +16,9 @@
 //    beyond it, on the non-uniform grid) by deferred correction on an implicit first-order upwind
 //    part, as in the momentum predictor (kernels/momentum.hpp): the implicit operator is an
 //    M-matrix for any Courant number. Where the cell beyond the upwind one is solid, first order.
-//    `bounded` clips the face value to the range of its three cells, so that a positive field
-//    (k, omega) stays positive; at a smooth extremum the clip moves the face value by O(h^2).
+//    `bounded` = 1 clips the face value to the range of its three cells; at a smooth extremum the
+//    clip moves the face value by O(h^2). `bounded` = 2 limits it by minmod (TVD), which k and
+//    omega take (see ScalarInputs::bounded).
 //  - The term -phi_P sum_f F_f (the advective form) vanishes for a solenoidal F and keeps a
 //    uniform phi uniform when the SIMPLE iterations leave a divergence residual, as in the VOF
 //    update (kernels/vof.hpp). `conservative` drops it: the flux form, whose sum over the cells
@@ -77,12 +78,24 @@ struct ScalarInputs {
   Real c0 = 1, c1 = -1, c2 = 0;  // BDF coefficients
   Real inv_dt = 0;
   int conservative = 0;   // 1: the flux form (a passive scalar); 0: the advective form
-  int bounded = 1;        // 1: the second-order face value clipped to its stencil's range
+  // 1: the second-order face value clipped to its stencil's range (second order in the max norm
+  // at smooth extrema); 2: limited by minmod (TVD: the face value between the upwind and the
+  // downwind cell's, first order at an extremum). The clip lets an inflow face carry the downwind
+  // cell's value, so a local minimum receives nothing from upstream: a k-omega field's omega,
+  // with neighbours 20 to 100 times larger, then fell to 1e-10 of them in the air beside a wedge
+  // in a few steps. k and omega take the TVD limiter.
+  int bounded = 1;
   int is_2d = 0;          // skip the y direction (one cell in y)
   // Bit 2a + (high side) set: that side's boundary faces carry no diffusive flux (an outlet, whose
   // far-field value enters by convection only where the flow comes in; with diffusion through it,
   // the still water's round-off backflow would hold the cells under an open top at that value).
   int adiabatic_sides = 0;
+  // 1: a positive field stays positive in every sweep (k, omega). The row's explicit part (the
+  // deferred correction, BDF2's -c2 phi^{n-1}) can be negative where phi changes by a large
+  // factor over a cell or a step (the air beside a wedge's wall: omega fell to 1e-7 of its
+  // neighbours); then it moves to the diagonal as -src / phi_k (Patankar's rule for a negative
+  // source), which leaves the converged solution (phi = phi_k) as it is.
+  int positive = 0;
   CutCentroids centroids;  // empty: all cells whole
   CellVectorField grad;    // with centroids: the least-squares gradient of phi_k (scalar_gradient)
 };
@@ -149,6 +162,20 @@ KOKKOS_INLINE_FUNCTION Real face_correction(const ScalarInputs& in, const int p[
   } else {
     const Real xf = in.g.face[a](f[a]);
     value = fu + (fu - fb) * (xf - xc(up[a])) / (xc(up[a]) - xc(beyond[a]));
+  }
+  if (in.bounded == 2) {
+    // TVD (minmod): no correction where the upwind cell is an extremum along the line (the
+    // least-squares gradient of a cut cell need not vanish there: a local minimum of k beside
+    // the wedge then sent more out of its faces than it held, and fell to 1e-10 in a few steps),
+    // and at most the smaller of the two one-sided slopes' extrapolations to the face.
+    const Real xu = cell_point(in, up, a), xf_a = face_point(in, a, f, a);
+    const Real ahead = cell_point(in, down, a) - xu, back = xu - cell_point(in, beyond, a), reach = xf_a - xu;
+    if (!(ahead * reach > 0) || !(back * reach > 0)) return 0;  // degenerate centroids
+    const Real c = value - fu, span = fd - fu, behind = fu - fb;
+    if (c * span <= 0 || behind * span <= 0) return 0;
+    const Real central = span * reach / ahead, upstream = behind * reach / back;
+    const Real m = kmath::fmin(kmath::abs(c), kmath::fmin(kmath::abs(central), kmath::abs(upstream)));
+    return c > 0 ? m : -m;
   }
   if (in.bounded) {
     const Real lo = kmath::fmin(fu, kmath::fmin(fb, fd)), hi = kmath::fmax(fu, kmath::fmax(fb, fd));
@@ -226,6 +253,11 @@ KOKKOS_INLINE_FUNCTION ScalarRow scalar_row(const ScalarInputs& in, int i, int j
     }
   }
   if (!in.conservative) row.ap -= net_outflow;
+  if (in.positive && row.src < 0) {
+    const Real phi_k = in.phi_k(i, j, k);
+    row.ap -= row.src / (phi_k > 0 ? phi_k : Real(1e-300));
+    row.src = 0;
+  }
   return row;
 }
 

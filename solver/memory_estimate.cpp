@@ -5,8 +5,12 @@
 // P = prod (n_d + 4) values, a face field sum_d P (n_d + 5) / (n_d + 4) (one more layer along
 // its normal), a node field prod (n_d + 5). Counted in doubles per padded cell, for the
 // mg_pcg solver, "line_average" gravity and "mass" transport (the defaults):
-//   FlowFields (solver/fields.cpp)                 8 cell + 3 face      = 17
-//     and its copy at the peak ([output] snapshot_at_peak)             = 17
+//   FlowFields (solver/fields.cpp)                 5 cell + 3 face      = 14
+//     k, omega, mu_t ([turbulence] model = "k_omega") 3 cell             =  3
+//     and its copy at the peak ([output] snapshot_at_peak)             = 14 (17)
+//   k-omega model (solver/turbulence.cpp): histories, ambient values, diffusivities, mu + mu_t,
+//     four sources 13 cell; its ScalarTransport's phi_k and gradient 4 cell = 17; with a body,
+//     the cut cells' centroids 3 cell + 6 face components (2 face)      =  9
 //   FlowSolver work (solver/flow_solver.cpp)       4 face + 3 cell      = 15   (u_n, u_iter, u_star, flux; rhs, p_corr, surface_outflow)
 //     density_old (momentum_transport = "mass")    1 cell               =  1
 //     outlet pressures held, target, delta         3 face               =  9
@@ -23,7 +27,7 @@
 //     1 node, has_surface and the fluid parts' count 2 int while the cut cells are computed, with
 //     the fields above held = 3.5; an STL body adds its lattice phi, prod (s (n_d + 4) + 1) with s = 2 sub-cells, twice
 //     (the host table and the view), for the start-up too (16 per cell in 3D)
-// That is about 76.5 doubles, 612 bytes, per padded cell for an analytic body in 3D. Left out: the
+// That is about 73.5 doubles, 588 bytes, per padded cell for an analytic body in 3D, laminar. Left out: the
 // body's surface lists (one entry per cut cell), the 1-D metric, the coarsest level's dense
 // inverse (at most 64 x 64), the output's copy of one field's interior at a time.
 #include "solver/memory_estimate.hpp"
@@ -69,8 +73,11 @@ MemoryEstimate estimate_memory(const Case& c) {
     double values;
   };
   std::vector<Part> parts;
-  parts.push_back({"FlowFields", 8 * s.cell + 3 * s.face});
-  if (!c.output.snapshot_at_peak.empty()) parts.push_back({"fields at the peak", 8 * s.cell + 3 * s.face});
+  const bool k_omega = c.turbulence.model == TurbulenceModel::k_omega;
+  const double fields = (k_omega ? 8 : 5) * s.cell + 3 * s.face;
+  parts.push_back({"FlowFields", fields});
+  if (!c.output.snapshot_at_peak.empty()) parts.push_back({"fields at the peak", fields});
+  if (k_omega) parts.push_back({"k-omega", 17 * s.cell + (c.body.type != BodyType::none ? 3 * s.cell + 2 * s.face : 0)});
   double flow = 4 * s.face + 3 * s.cell + 3 * s.face + 2 * s.face;
   if (c.solver.momentum_transport == MomentumTransport::mass) flow += s.cell;
   if (c.solver.gravity_density == GravityDensity::line_average && c.fluids.gravity > 0) flow += s.cell + s.face;

@@ -204,13 +204,14 @@ TEST(BadInput, CliRefusesNonsense) {
 }
 
 TEST(BadInput, MemoryEstimateMatchesAMeasuredRun) {
-  // A 64^3 box without a body (mg_pcg, line-average gravity, mass transport): `plunge run` of one
-  // step peaked at 208.5 MB of resident memory against 18.1 MB for the same case on 4^3 cells
-  // (/usr/bin/time, OpenMP build, one thread, 2026-12-17), 190 MB for the fields; the estimate must stay
-  // within 5% of that.
+  // A 64^3 box without a body (mg_pcg, line-average gravity, mass transport, laminar): `plunge
+  // run` of one step peaked at 205.3 MB of resident memory against 18.9 MB for the same case on
+  // 4^3 cells (/usr/bin/time -v, OpenMP build, one thread, 2026-12-18), 186.4 MB for the fields
+  // (190 MB before k, omega and mu_t were allocated only with a turbulence model); the estimate
+  // must stay within 5% of that.
   std::string text = "[case]\nname = \"mem\"\n[water]\nlevel = 0.5\n[time]\nend = 0.001\ndt = 0.001\n";
   for (const char* axis : {"x", "y", "z"}) text += std::string("[grid.") + axis + "]\nlo = 0.0\nhi = 1.0\ncells = 64\n";
   const plunge::solver::MemoryEstimate m = plunge::solver::estimate_memory(plunge::solver::parse_case(text, "mem"));
   EXPECT_EQ(m.padded_cells, 68.0 * 68 * 68);
-  EXPECT_NEAR(m.bytes / 1e6, 190.0, 9.5) << m.breakdown;
+  EXPECT_NEAR(m.bytes / 1e6, 186.4, 9.3) << m.breakdown;
 }

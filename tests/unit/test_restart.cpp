@@ -98,9 +98,13 @@ void expect_identical_runs(const fs::path& ref, const fs::path& run, const std::
   h5::Handle b = h5::open_file_read((run / "checkpoint.h5").string());
   EXPECT_EQ(h5::read_attribute(a, "step"), h5::read_attribute(b, "step")) << label;
   EXPECT_EQ(h5::read_attribute(a, "time"), h5::read_attribute(b, "time")) << label;
-  const std::vector<std::string> cells{"alpha", "p", "density", "viscosity", "k", "omega", "mu_t", "fluid_fraction"};
-  for (const std::string& f : cells)
-    EXPECT_TRUE(same_bits(h5::read_doubles(a, "cells/" + f), h5::read_doubles(b, "cells/" + f))) << label << ": " << f;
+  std::vector<std::string> cells{"cells/alpha", "cells/p", "cells/density", "cells/viscosity", "cells/fluid_fraction"};
+  if (h5::exists(a, "cells/k"))  // the k-omega model: its fields and BDF2 history
+    for (const char* f : {"cells/k", "cells/omega", "cells/mu_t", "solver/tke_old", "solver/omega_old"}) cells.push_back(f);
+  for (const std::string& f : cells) {
+    ASSERT_TRUE(h5::exists(b, f)) << label << ": " << f;
+    EXPECT_TRUE(same_bits(h5::read_doubles(a, f), h5::read_doubles(b, f))) << label << ": " << f;
+  }
   const std::vector<std::string> faces{"velocity", "velocity_old", "aperture", "outlet_pressure_held"};
   for (const std::string& f : faces)
     for (const char* d : {"_x", "_y", "_z"}) {
@@ -167,8 +171,10 @@ TEST(Restart, DamBreakKilledAnywhereEndsBitIdentical) {
 }
 
 TEST(Restart, FreeFallWedgeKilledEndsBitIdentical) {
-  // cases/wedge_drop_half.toml on 1 mm cells to 1 ms after contact, a checkpoint every 0.3 ms.
+  // cases/wedge_drop_half.toml on 1 mm cells to 1 ms after contact, a checkpoint every 0.3 ms,
+  // with the k-omega model (its k^{n-1} and omega^{n-1} go into the checkpoint).
   std::string text = shipped_case("wedge_drop_half.toml");
+  text = replaced(text, "model = \"laminar\"", "model = \"k_omega\"");
   text = replaced(text, "lo = 0.0\nhi = 0.05      # the wetted half-width reaches about 42 mm at 2 t*\nspacing = 0.0005",
                   "lo = 0.0\nhi = 0.05\nspacing = 0.001");
   text = replaced(text, "hi = 0.004\nspacing = 0.0005", "hi = 0.004\nspacing = 0.001");
