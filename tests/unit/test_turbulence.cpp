@@ -76,3 +76,94 @@ TEST(Turbulence, StillWaterWithKOmegaStaysStillAndDecaysAsWilcox) {
   EXPECT_LT(w_error, 1e-3);
   EXPECT_EQ(floored, 0);
 }
+
+namespace {
+
+struct WedgeRun {
+  double a_max = -1e300, ratio_water_at_peak = 0, t_peak = 0;
+  double k_min = 1e300, omega_min = 1e300;  // over the fluid cells at the end
+  bool finite = true;
+  long floored = 0;
+  double turbulence_seconds = 0, step_seconds = 0;
+};
+
+// cases/wedge_drop_half.toml on 1 mm cells to 1.6 ms (the a_z peak is at 1.44 ms), with the
+// model and its viscosity ratio as given ("" keeps the case's laminar model).
+WedgeRun wedge_drop_1mm(const std::string& model, double viscosity_ratio) {
+  Case c = load_case(std::string(PLUNGE_SOURCE_DIR) + "/cases/wedge_drop_half.toml");
+  for (int d : {0, 2})
+    for (auto& zone : c.axis[d].zones) zone.spacing = 0.001;
+  c.time.end = 0.0016;
+  c.output.snapshot_at_peak.clear();
+  if (!model.empty()) {
+    c.turbulence.model = TurbulenceModel::k_omega;
+    c.turbulence.viscosity_ratio = viscosity_ratio;
+  }
+  Simulation sim(c);
+  WedgeRun r;
+  std::ostringstream log;
+  sim.run("", log, [&](const Simulation& s, const StepStats& st) {
+    r.floored += st.turbulence.floored_cells;
+    r.turbulence_seconds += st.turbulence.seconds;
+    r.step_seconds += st.step_seconds;
+    if (std::isnan(s.contact_time())) return;
+    const double a = s.body()->rigid_body().state().acceleration[2];
+    if (a > r.a_max) {
+      r.a_max = a;
+      r.t_peak = s.time() - s.contact_time();
+      r.ratio_water_at_peak = st.turbulence.max_ratio_water;
+    }
+  });
+  EXPECT_FALSE(std::isnan(sim.contact_time())) << log.str();
+  if (sim.fields().turbulent()) {
+    const IndexBox b = sim.grid().range(Range::interior);
+    auto k = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.fields().tke);
+    auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.fields().omega);
+    auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.fields().fluid_fraction);
+    for (int kk = b.begin[2]; kk < b.end[2]; ++kk)
+      for (int j = b.begin[1]; j < b.end[1]; ++j)
+        for (int i = b.begin[0]; i < b.end[0]; ++i) {
+          if (f(i, j, kk) <= 0) continue;
+          r.finite = r.finite && std::isfinite(k(i, j, kk)) && std::isfinite(w(i, j, kk));
+          r.k_min = std::min(r.k_min, k(i, j, kk));
+          r.omega_min = std::min(r.omega_min, w(i, j, kk));
+        }
+  }
+  std::ostringstream what;
+  if (model.empty())
+    what << "laminar";
+  else
+    what << model << ", viscosity ratio " << viscosity_ratio;
+  std::cout << "[ k-omega ] wedge drop 1 mm, " << what.str() << ": a_zmax " << r.a_max << " m/s^2 at "
+            << r.t_peak * 1e3 << " ms after contact";
+  if (!model.empty())
+    std::cout << ", mu_t / mu in the water at the peak " << r.ratio_water_at_peak << ", k min " << r.k_min
+              << ", omega min " << r.omega_min << ", floored " << r.floored << ", turbulence "
+              << 100 * r.turbulence_seconds / r.step_seconds << "% of the step time";
+  std::cout << "\n";
+  return r;
+}
+
+}  // namespace
+
+TEST(Turbulence, FreeFallWedgeWithKOmegaKeepsTheLaminarPeak) {
+  // Issue 18: the 20-degree wedge's free fall (test_wedge_entry.cpp) with the model on, 1 mm
+  // cells: a_zmax within 3% of the laminar run's (the impact is inviscid at first order: its
+  // pressure peak is set by the added mass, Reynolds numbers 1e5-1e6), k and omega finite and
+  // positive everywhere with nothing floored, mu_t / mu in the water at the peak above 1 (or
+  // the model does nothing); and the ambient omega times 10 (viscosity ratio 10 -> 1) moves
+  // a_zmax by less than 1% (the ambient turbulence decays in the water long before the impact
+  // shears it).
+  const WedgeRun laminar = wedge_drop_1mm("", 0);
+  const WedgeRun model = wedge_drop_1mm("k_omega", 10);
+  const WedgeRun stiff = wedge_drop_1mm("k_omega", 1);
+  EXPECT_NEAR(model.a_max / laminar.a_max, 1, 0.03);
+  EXPECT_NEAR(stiff.a_max / model.a_max, 1, 0.01);
+  for (const WedgeRun* r : {&model, &stiff}) {
+    EXPECT_TRUE(r->finite);
+    EXPECT_GT(r->k_min, 0);
+    EXPECT_GT(r->omega_min, 0);
+    EXPECT_EQ(r->floored, 0);
+    EXPECT_GT(r->ratio_water_at_peak, 1);
+  }
+}
