@@ -71,50 +71,78 @@ KOKKOS_INLINE_FUNCTION void cell_centre_velocity(const FaceField& u, int i, int 
 // that n points through most. du_t is the sample's velocity relative to the wall (the body is
 // fixed in the grid, so its velocity at x_S is the frame's) less its normal part, d the sample's
 // distance from the wall along n, and mu the sample's mixture viscosity. First order in d.
+// The fluid sample of a surface piece n for its wall shear (viscous_loads, and the k-omega
+// model's wall function, kernels/wall_function.hpp): the cell `idx`, its distance d from the
+// wall along n, and its velocity relative to the wall less the normal part, du_t. False where the
+// piece has no area or no sample lies out of the wall.
+struct WallSample {
+  int idx[3];
+  Real d;
+  Real du_t[3];
+  Real normal[3];  // n = S / |S|, out of the body
+  Real area;       // |S|
+};
+KOKKOS_INLINE_FUNCTION bool wall_sample(const GridMetric& g, const IndexList3& cells, const VectorList& area_vector,
+                                        const VectorList& centroid, const FaceField& u, const Frame& fr, int is_2d,
+                                        int n, WallSample& w) {
+  const Real s[3] = {area_vector(n, 0), area_vector(n, 1), area_vector(n, 2)};
+  w.area = kmath::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+  if (!(w.area > 0)) return false;
+  for (int a = 0; a < 3; ++a) w.normal[a] = s[a] / w.area;
+  const Real* nn = w.normal;
+  const Real xs[3] = {centroid(n, 0), centroid(n, 1), centroid(n, 2)};
+  int* idx = w.idx;
+  for (int a = 0; a < 3; ++a) idx[a] = cells(n, a);
+  Real d = 0, hmin = 1e300;
+  for (int a = 0; a < 3; ++a) {
+    if (is_2d && a == 1) continue;
+    d += (g.centre[a](idx[a]) - xs[a]) * nn[a];
+    hmin = kmath::fmin(hmin, g.width[a](idx[a]));
+  }
+  if (d < Real(0.25) * hmin) {
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (kmath::abs(nn[a]) > kmath::abs(nn[axis])) axis = a;
+    idx[axis] += nn[axis] > 0 ? 1 : -1;
+    d = 0;
+    for (int a = 0; a < 3; ++a)
+      if (!(is_2d && a == 1)) d += (g.centre[a](idx[a]) - xs[a]) * nn[a];
+  }
+  if (!(d > 0)) return false;
+  w.d = d;
+  Real uc[3];
+  cell_centre_velocity(u, idx[0], idx[1], idx[2], is_2d, uc);
+  Real du[3], dn = 0;
+  for (int a = 0; a < 3; ++a) {
+    du[a] = uc[a] - fr.velocity_at(xs, a);
+    dn += du[a] * nn[a];
+  }
+  for (int a = 0; a < 3; ++a) w.du_t[a] = du[a] - dn * nn[a];
+  return true;
+}
+
+// `wall_viscosity`, when given, replaces mu at each piece's sample: the k-omega model's wall
+// function, mu_w = rho u*^2 d / |du_t|, so that the wall shear is rho u*^2.
 inline BodyLoads viscous_loads(const GridMetric& metric, int count, const IndexList3& cells,
                                const VectorList& area_vector, const VectorList& centroid, const FaceField& u,
-                               const CellField& mu, const Frame& frame, int is_2d, const Real about[3]) {
+                               const CellField& mu, const Frame& frame, int is_2d, const Real about[3],
+                               const View1& wall_viscosity = View1()) {
   if (count == 0) return {};
   const GridMetric g = metric;
   const Frame fr = frame;
   const Real cx = about[0], cy = about[1], cz = about[2];
+  const bool given = wall_viscosity.data() != nullptr;
   Sums<6> sums;
   Kokkos::parallel_reduce(
       "body::viscous_loads", Kokkos::RangePolicy<ExecSpace>(0, count),
       KOKKOS_LAMBDA(int n, Sums<6>& acc) {
-        const Real s[3] = {area_vector(n, 0), area_vector(n, 1), area_vector(n, 2)};
-        const Real area = kmath::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-        if (!(area > 0)) return;
-        const Real nn[3] = {s[0] / area, s[1] / area, s[2] / area};
-        const Real xs[3] = {centroid(n, 0), centroid(n, 1), centroid(n, 2)};
-        int idx[3] = {cells(n, 0), cells(n, 1), cells(n, 2)};
-        Real d = 0, hmin = 1e300;
-        for (int a = 0; a < 3; ++a) {
-          if (is_2d && a == 1) continue;
-          d += (g.centre[a](idx[a]) - xs[a]) * nn[a];
-          hmin = kmath::fmin(hmin, g.width[a](idx[a]));
-        }
-        if (d < Real(0.25) * hmin) {
-          int axis = 0;
-          for (int a = 1; a < 3; ++a)
-            if (kmath::abs(nn[a]) > kmath::abs(nn[axis])) axis = a;
-          idx[axis] += nn[axis] > 0 ? 1 : -1;
-          d = 0;
-          for (int a = 0; a < 3; ++a)
-            if (!(is_2d && a == 1)) d += (g.centre[a](idx[a]) - xs[a]) * nn[a];
-        }
-        if (!(d > 0)) return;
-        Real uc[3];
-        cell_centre_velocity(u, idx[0], idx[1], idx[2], is_2d, uc);
-        Real du[3], dn = 0;
-        for (int a = 0; a < 3; ++a) {
-          du[a] = uc[a] - fr.velocity_at(xs, a);
-          dn += du[a] * nn[a];
-        }
-        const Real k_wall = mu(idx[0], idx[1], idx[2]) * area / d;
+        WallSample w;
+        if (!wall_sample(g, cells, area_vector, centroid, u, fr, is_2d, n, w)) return;
+        const Real mu_w = given ? wall_viscosity(n) : mu(w.idx[0], w.idx[1], w.idx[2]);
+        const Real k_wall = mu_w * w.area / w.d;
         // The fluid drags the wall along its relative tangential motion.
-        const Real f[3] = {k_wall * (du[0] - dn * nn[0]), k_wall * (du[1] - dn * nn[1]), k_wall * (du[2] - dn * nn[2])};
-        const Real r[3] = {xs[0] - cx, xs[1] - cy, xs[2] - cz};
+        const Real f[3] = {k_wall * w.du_t[0], k_wall * w.du_t[1], k_wall * w.du_t[2]};
+        const Real r[3] = {centroid(n, 0) - cx, centroid(n, 1) - cy, centroid(n, 2) - cz};
         add_load(f, r, acc);
       },
       Kokkos::Sum<Sums<6>>(sums));

@@ -62,6 +62,10 @@ void FlowSolver::set_cut_centroids(const kernels::CutCentroids& centroids) {
   if (turbulence_) turbulence_->set_centroids(centroids);
 }
 
+void FlowSolver::restored() {
+  if (turbulence_) turbulence_->update_wall(coupling_ ? coupling_->frame(false) : Frame());
+}
+
 void FlowSolver::set_body(const EmbeddedBody& body, const CellField& vof_fraction, BodyCoupling* coupling) {
   body_ = body;
   vof_fraction_ = vof_fraction;
@@ -75,7 +79,8 @@ kernels::BodyLoads FlowSolver::loads(const Frame& frame, kernels::BodyLoads* vis
   const kernels::BodyLoads v =
       kernels::viscous_loads(grid_.metric(), body_.count, body_.cells, body_.area_vector, body_.centroid, f_.velocity,
                              turbulence_ ? turbulence_->effective_viscosity() : f_.viscosity, frame,
-                             grid_.is_2d() ? 1 : 0, coupling_->centre_of_mass());
+                             grid_.is_2d() ? 1 : 0, coupling_->centre_of_mass(),
+                             turbulence_ ? turbulence_->wall_viscosity() : View1());
   for (int a = 0; a < 3; ++a) {
     total.force[a] += v.force[a];
     total.moment[a] += v.moment[a];
@@ -120,13 +125,17 @@ void FlowSolver::update_gravity_density() {
 void FlowSolver::initialise() {
   bc_.fill_alpha(f_.alpha);
   update_mixture_properties();
-  if (turbulence_) turbulence_->initialise();
+  if (turbulence_) {
+    turbulence_->set_wall(body_.count, body_.cells, body_.area_vector, body_.centroid);
+    turbulence_->initialise();
+  }
   kernels::discrete_hydrostatic_pressure(grid_.metric(), f_.pressure, f_.density, gravity_.gravity[2],
                                          bc_.is_outlet(5) ? 1 : 0, bc_.outlet_pressure(5), gravity_.rho_g.z);
   bc_.fill_velocity(f_.velocity);
   for (int c = 0; c < 3; ++c) Kokkos::deep_copy(f_.velocity_old[c], f_.velocity[c]);
   bc_.outlet_pressures(outlets_.held);
   if (coupling_) initial_projection();
+  if (turbulence_) turbulence_->update_wall(coupling_ ? coupling_->frame(false) : Frame());
   Kokkos::fence();
 }
 
@@ -441,7 +450,8 @@ void FlowSolver::update_turbulence(double dt, const BdfCoefficients& bdf, const 
   // k and omega ride the flow relative to the mesh, as alpha does (the end-of-step frame: the
   // velocity is the end-of-step one).
   compute_fluxes(f_.velocity, work_.flux, frame);
-  st.turbulence = turbulence_->advance(dt, bdf, work_.flux, bc_);
+  // The wall function sees the body as committed (the restart recomputes it so: restored()).
+  st.turbulence = turbulence_->advance(dt, bdf, work_.flux, bc_, coupling_ ? coupling_->frame(false) : Frame());
   st.turbulent = true;
 }
 

@@ -185,6 +185,9 @@ class FlowSolver {
   // 5. Turbulence after the outer loop: k and omega with the step's final velocity relative to
   //    the end-of-step mesh, and mu_t for the next step (nothing when laminar).
   void update_turbulence(double dt, const BdfCoefficients& bdf, const Frame& frame, StepStats& st);
+  // After a restart has restored the fields and the body: what the solver derives from them
+  // (the k-omega model's wall function).
+  void restored();
   // The k-omega model (null when laminar): its history levels go into a checkpoint.
   const KOmegaModel* turbulence() const { return turbulence_.get(); }
   // 6. Bookkeeping: u^{n-1}, the continuity residual and the Courant number of the new field.

@@ -336,6 +336,8 @@ HistoryRow Simulation::history_row(const StepStats& st, double dt, double volume
         .add("turbulence_passes", "-", double(t.passes))
         .add("turbulence_limited_cells", "-", double(t.limited_cells))
         .add("turbulence_floored_cells", "-", double(t.floored_cells))
+        .add("y_plus_max", "-", t.y_plus_max)
+        .add("y_plus_mean", "-", t.y_plus_mean)
         .add("wall_turbulence_seconds", "s", t.seconds);
   }
   if (body_) {
@@ -439,6 +441,7 @@ CheckpointMeta Simulation::restore(const std::string& run_dir) {
   contact_time_ = m.contact_time;
   flow_->set_continuity_frame(m.continuity_frame);
   if (body_) body_->restore(m.body);
+  flow_->restored();
   peak_written_ = loop_.peak_step;  // flushed with that checkpoint
   // Output keys or the end time may have changed: an output schedule that the old case set
   // goes on; one that the new case sets starts at the next multiple of its interval.

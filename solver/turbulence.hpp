@@ -13,6 +13,7 @@
 #include "kernels/bdf.hpp"
 #include "kernels/k_omega.hpp"
 #include "kernels/scalar_transport.hpp"
+#include "kernels/wall_function.hpp"
 #include "solver/boundary.hpp"
 #include "solver/case.hpp"
 #include "solver/fields.hpp"
@@ -27,6 +28,8 @@ struct TurbulenceStats {
   long floored_cells = 0;         // cells raised to the positive floor (0 by construction)
   double max_ratio_water = 0;     // largest mu_t / mu in the water (alpha >= 0.5)
   double max_ratio = 0;           // and over all fluid cells
+  double y_plus_max = 0;          // first-cell y+ on the body's wetted surface (kernels::wetted_y_plus)
+  double y_plus_mean = 0;         // its wetted-area mean
   double seconds = 0;             // wall time of the phase
 };
 
@@ -36,6 +39,12 @@ class KOmegaModel {
 
   // The cut cells' centroids (the transport's second-order stencils at the body; empty: none).
   void set_centroids(const kernels::CutCentroids& centroids) { centroids_ = centroids; }
+  // The body's surface pieces (their cut cells, area vectors S out of the body, centroids): the
+  // wall function's samples (docs/turbulence.md, section 4).
+  void set_wall(int count, const IndexList3& cells, const VectorList& area_vector, const VectorList& centroid);
+  // The wall function at the body for the current velocity and mixture, the body moving as
+  // `frame` says: u*, y+, the wall viscosity of the loads and omega's wall values.
+  void update_wall(const Frame& frame);
   // k and omega at their ambient values (ghosts included) and their history; then
   // update_viscosity. Needs the mixture properties of the initial alpha.
   void initialise();
@@ -45,9 +54,11 @@ class KOmegaModel {
   // k^{n+1}, omega^{n+1} from the step's final velocity; `relative_flux` holds its face volume
   // fluxes relative to the mesh (the convection), `bc` the boundary kinds.
   TurbulenceStats advance(double dt, const kernels::BdfCoefficients& bdf, const FaceField& relative_flux,
-                          const BoundaryConditions& bc);
+                          const BoundaryConditions& bc, const Frame& wall_frame);
 
   const CellField& effective_viscosity() const { return mu_eff_; }
+  // rho u*^2 d / |du_t| per surface piece (empty without a body): the viscous loads' wall shear.
+  const View1& wall_viscosity() const { return wall_.wall_viscosity; }
   // k^{n-1} and omega^{n-1}, which a checkpoint holds (BDF2's history).
   const CellField& tke_old() const { return k_old_; }
   const CellField& omega_old() const { return omega_old_; }
@@ -70,6 +81,13 @@ class KOmegaModel {
   CellField gamma_k_, gamma_omega_, mu_eff_;
   kernels::KOmegaSources sources_;
   kernels::CutCentroids centroids_;
+  struct Wall {
+    int count = 0;
+    IndexList3 cells;
+    VectorList area_vector, centroid;
+  } surface_;
+  kernels::CutWallValues wall_;
+  kernels::WallLaw law_;
   int adiabatic_sides_ = 0;  // the outlets: no diffusion through them (kernels::ScalarInputs)
 };
 
