@@ -82,19 +82,21 @@ struct CutWallValues {
   View1 y_plus;          // u* d / nu at the sample
   View1 wall_viscosity;  // rho u*^2 d / |du_t| [Pa s]: the wall shear rho u*^2 for the loads
   View1 wetted_area;     // |S| where the sample holds water (alpha >= 0.5), else 0 [m^2]
-  CellField omega_wall;  // omega's wall value at each sample cell, 0 elsewhere (reset by the caller)
-  CellField k_production;  // the log layer's production of k per unit rho, u*^3 / (kappa d), there
 };
 
 // "wall::cut_cells": each piece's sample (kernels/body_force.hpp, wall_sample: the cut cell, or
 // its neighbour off the wall when the cut cell is mostly solid) at distance d with tangential
-// speed |du_t| relative to the wall; u* from the law there, y+, the wall viscosity, and omega's
-// wall value at the sample cell (the largest where pieces share a sample cell). A piece without a
-// sample gets u* = y+ = 0 and the sample cell's own viscosity is left to the loads (mu_w = 0).
+// speed |du_t| relative to the wall; u* from the law there, y+ and the wall viscosity. A piece
+// without a sample gets zeros (no wall shear).
+// Not yet here: omega's wall value and k's log-layer production in the samples. Pinned without
+// the wall function's shear in the momentum predictor (whose wall stress is still
+// (mu + mu_t) u_P / d, some ln(E y+) times rho u*^2), they raised the 1 mm wedge drop's a_zmax
+// 2.8% over the laminar run's and made it move 1.1% with the ambient omega (commit 13089ce;
+// docs/turbulence.md, section 4).
 inline void cut_cell_wall_values(const GridMetric& metric, int count, const IndexList3& cells,
                                  const VectorList& area_vector, const VectorList& centroid, const FaceField& u,
                                  const CellField& rho, const CellField& mu, const CellField& alpha, const Frame& frame,
-                                 int is_2d, Real beta0, Real beta_star0, const WallLaw& law, const CutWallValues& out) {
+                                 int is_2d, const WallLaw& law, const CutWallValues& out) {
   if (count == 0) return;
   const GridMetric g = metric;
   const Frame fr = frame;
@@ -114,8 +116,6 @@ inline void cut_cell_wall_values(const GridMetric& metric, int count, const Inde
         // Still fluid (no shear): the laminar wall viscosity, which the limit u* -> 0 gives.
         o.wall_viscosity(n) = speed > 0 ? r * us * us * w.d / speed : mu(i, j, k);
         o.wetted_area(n) = alpha(i, j, k) >= Real(0.5) ? w.area : Real(0);
-        Kokkos::atomic_fetch_max(&o.omega_wall(i, j, k), wall_omega(us, w.d, nu, beta0, beta_star0, wl));
-        Kokkos::atomic_fetch_max(&o.k_production(i, j, k), us * us * us / (wl.kappa * w.d));
       });
 }
 
@@ -145,33 +145,6 @@ inline YPlus wetted_y_plus(int count, const CutWallValues& v) {
   out.max = m;
   out.mean = sums[1] > 0 ? sums[0] / sums[1] : Real(0);
   return out;
-}
-
-// "k_omega::wall_production": k's production at the wall's sample cells from the wall function,
-// tau_w du/dy = rho u*^2 u* / (kappa d) per unit rho, instead of mu_t S^2 with the cell's S: the
-// velocity gradient across a first cell that holds the whole log layer is u_P / d, some ln(E y+)
-// times the log law's u* / (kappa d), and its square would feed k a hundredfold.
-inline void wall_production(const IndexBox& box, const CellField& production, const CellField& su) {
-  Kokkos::parallel_for(
-      "k_omega::wall_production", policy(box), KOKKOS_LAMBDA(int i, int j, int k) {
-        const Real p = production(i, j, k);
-        if (p > 0) su(i, j, k) = p;
-      });
-}
-
-// "k_omega::fix_wall_omega": omega's sources where a wall value is set, so that the solve
-// returns it there (S_p = -L, S_u = L omega_wall with L = 1e12 / dt: the row's other terms are
-// below 1e-9 of it).
-inline void fix_wall_omega(const IndexBox& box, const CellField& omega_wall, Real inv_dt, const CellField& su,
-                           const CellField& sp) {
-  const Real big = Real(1e12) * inv_dt;
-  Kokkos::parallel_for(
-      "k_omega::fix_wall_omega", policy(box), KOKKOS_LAMBDA(int i, int j, int k) {
-        const Real w = omega_wall(i, j, k);
-        if (!(w > 0)) return;
-        su(i, j, k) = big * w;
-        sp(i, j, k) = -big;
-      });
 }
 
 }  // namespace plunge::kernels

@@ -51,17 +51,13 @@ void KOmegaModel::set_wall(int count, const IndexList3& cells, const VectorList&
   wall_.y_plus = View1("k_omega::y_plus", count);
   wall_.wall_viscosity = View1("k_omega::wall_viscosity", count);
   wall_.wetted_area = View1("k_omega::wetted_area", count);
-  wall_.omega_wall = grid_.make_cell_field("k_omega::omega_wall");
-  wall_.k_production = grid_.make_cell_field("k_omega::k_wall_production");
 }
 
 void KOmegaModel::update_wall(const Frame& frame) {
   if (surface_.count == 0) return;
-  Kokkos::deep_copy(wall_.omega_wall, 0.0);
-  Kokkos::deep_copy(wall_.k_production, 0.0);
   kernels::cut_cell_wall_values(grid_.metric(), surface_.count, surface_.cells, surface_.area_vector,
                                 surface_.centroid, f_.velocity, f_.density, f_.viscosity, f_.alpha, frame,
-                                grid_.is_2d() ? 1 : 0, constants_.beta0, constants_.beta_star0, law_, wall_);
+                                grid_.is_2d() ? 1 : 0, law_, wall_);
 }
 
 void KOmegaModel::initialise() {
@@ -117,7 +113,7 @@ TurbulenceStats KOmegaModel::advance(double dt, const kernels::BdfCoefficients& 
   auto fill_k = [&](const CellField& k) { bc.fill_turbulence(k, k_ambient_field_, relative_flux); };
   auto fill_omega = [&](const CellField& w) { bc.fill_turbulence(w, omega_ambient_, relative_flux); };
 
-  // The wall function with the step's final velocity: omega's wall values for both iterations.
+  // The wall function with the step's final velocity: y+ and the next step's wall shear.
   update_wall(wall_frame);
   kernels::KOmegaInputs model;
   model.g = grid_.metric();
@@ -136,14 +132,12 @@ TurbulenceStats KOmegaModel::advance(double dt, const kernels::BdfCoefficients& 
     kernels::turbulent_diffusivity(all, f_.viscosity, f_.eddy_viscosity, constants_.sigma, gamma_omega_);
     kernels::turbulent_diffusivity(all, f_.viscosity, f_.eddy_viscosity, constants_.sigma_star, gamma_k_);
     kernels::k_omega_sources(model, cells, sources_);
-    if (surface_.count) kernels::fix_wall_omega(cells, wall_.omega_wall, 1 / dt, sources_.omega_u, sources_.omega_p);
     kernels::ScalarInputs in_w =
         transport_inputs(omega_n_, omega_old_, gamma_omega_, sources_.omega_u, sources_.omega_p, relative_flux);
     kernels::set_time_step(in_w, bdf, dt);
     const ScalarSolveStats sw = transport_.solve(in_w, f_.omega, fill_omega);
     // k's destruction with the new omega (and the production limiter with it).
     st.limited_cells = kernels::k_omega_sources(model, cells, sources_);
-    if (surface_.count) kernels::wall_production(cells, wall_.k_production, sources_.k_u);
     kernels::ScalarInputs in_k = transport_inputs(k_n_, k_old_, gamma_k_, sources_.k_u, sources_.k_p, relative_flux);
     kernels::set_time_step(in_k, bdf, dt);
     const ScalarSolveStats sk = transport_.solve(in_k, f_.tke, fill_k);

@@ -43,7 +43,7 @@ class KOmegaModel {
   // wall function's samples (docs/turbulence.md, section 4).
   void set_wall(int count, const IndexList3& cells, const VectorList& area_vector, const VectorList& centroid);
   // The wall function at the body for the current velocity and mixture, the body moving as
-  // `frame` says: u*, y+, the wall viscosity of the loads and omega's wall values.
+  // `frame` says: u*, y+ and the wall viscosity of the loads.
   void update_wall(const Frame& frame);
   // k and omega at their ambient values (ghosts included) and their history; then
   // update_viscosity. Needs the mixture properties of the initial alpha.

@@ -80,7 +80,7 @@ TEST(Turbulence, StillWaterWithKOmegaStaysStillAndDecaysAsWilcox) {
 namespace {
 
 struct WedgeRun {
-  double a_max = -1e300, ratio_water_at_peak = 0, t_peak = 0;
+  double a_max = -1e300, ratio_water_at_peak = 0, t_peak = 0, y_plus_max = 0, y_plus_mean = 0;  // at the peak
   double k_min = 1e300, omega_min = 1e300;  // over the fluid cells at the end
   bool finite = true;
   long floored = 0;
@@ -112,6 +112,8 @@ WedgeRun wedge_drop_1mm(const std::string& model, double viscosity_ratio) {
       r.a_max = a;
       r.t_peak = s.time() - s.contact_time();
       r.ratio_water_at_peak = st.turbulence.max_ratio_water;
+      r.y_plus_max = st.turbulence.y_plus_max;
+      r.y_plus_mean = st.turbulence.y_plus_mean;
     }
   });
   EXPECT_FALSE(std::isnan(sim.contact_time())) << log.str();
@@ -137,7 +139,8 @@ WedgeRun wedge_drop_1mm(const std::string& model, double viscosity_ratio) {
   std::cout << "[ k-omega ] wedge drop 1 mm, " << what.str() << ": a_zmax " << r.a_max << " m/s^2 at "
             << r.t_peak * 1e3 << " ms after contact";
   if (!model.empty())
-    std::cout << ", mu_t / mu in the water at the peak " << r.ratio_water_at_peak << ", k min " << r.k_min
+    std::cout << ", mu_t / mu in the water at the peak " << r.ratio_water_at_peak << ", y+ on the wetted wedge there "
+              << r.y_plus_max << " (largest), " << r.y_plus_mean << " (mean), k min " << r.k_min
               << ", omega min " << r.omega_min << ", floored " << r.floored << ", turbulence "
               << 100 * r.turbulence_seconds / r.step_seconds << "% of the step time";
   std::cout << "\n";
@@ -153,11 +156,13 @@ TEST(Turbulence, FreeFallWedgeWithKOmegaKeepsTheLaminarPeak) {
   // positive everywhere with nothing floored, mu_t / mu in the water at the peak above 1 (or
   // the model does nothing); and the ambient omega times 10 (viscosity ratio 10 -> 1) moves
   // a_zmax by less than 1% (the ambient turbulence decays in the water long before the impact
-  // shears it).
+  // shears it). y+ on the wedge is reported: the wall function gives the viscous loads their
+  // shear, rho u*^2; omega's wall value is not yet pinned (kernels/wall_function.hpp).
   const WedgeRun laminar = wedge_drop_1mm("", 0);
   const WedgeRun model = wedge_drop_1mm("k_omega", 10);
   const WedgeRun stiff = wedge_drop_1mm("k_omega", 1);
   EXPECT_NEAR(model.a_max / laminar.a_max, 1, 0.03);
+  EXPECT_GT(model.y_plus_max, 1);  // a 1 mm cell beside a wedge entering at 5 m/s: y+ of hundreds
   EXPECT_NEAR(stiff.a_max / model.a_max, 1, 0.01);
   for (const WedgeRun* r : {&model, &stiff}) {
     EXPECT_TRUE(r->finite);
