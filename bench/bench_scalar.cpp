@@ -1,9 +1,12 @@
 // The scalar transport that k and omega share (kernels/scalar_transport.hpp): one red-black
 // Gauss-Seidel sweep (both colours, rows recomputed) and the k-omega sources
-// (kernels/k_omega.hpp), at two grid sizes in 2D and 3D, each against the run's STREAM triad.
+// (kernels/k_omega.hpp), at two grid sizes in 2D and 3D, each against the run's STREAM triad; the
+// model's cell-wise helpers of the step (the ambient omega, the positive floor, the largest
+// viscosity ratio) and the wall function on a body's surface pieces (kernels/wall_function.hpp).
 #include "bench/bench_common.hpp"
 #include "kernels/k_omega.hpp"
 #include "kernels/scalar_transport.hpp"
+#include "kernels/wall_function.hpp"
 #include "solver/grid.hpp"
 
 namespace plunge::bench {
@@ -81,6 +84,60 @@ void BM_KOmegaSources(benchmark::State& state) {
 }
 BENCHMARK(BM_KOmegaSources)->Args({512, 1})->Args({1024, 1})->Args({64, 0})->Args({128, 0})
     ->UseManualTime()->Unit(benchmark::kMillisecond);
+// The step's pointwise k-omega kernels (solver/turbulence.cpp): 0 "k_omega::ambient_omega" (rho,
+// mu read, omega written), 1 "k_omega::floor" (k, omega, the floor field, the fluid fraction
+// read), 2 "k_omega::max_ratio" (mu_t, mu, alpha, the fluid fraction read, twice: water and all).
+void BM_KOmegaPointwise(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const bool is_2d = state.range(1) != 0;
+  const int which = static_cast<int>(state.range(2));
+  ScalarSetup s(n, is_2d);
+  const IndexBox box = s.grid.range(solver::Range::interior);
+  const double traffic[3] = {3, 4, 8};
+  for (auto _ : state)
+    time_kernel(state, [&] {
+      if (which == 0) kernels::ambient_omega(box, 0.1, 10, 0, s.rho, s.gamma, s.phi_k);
+      if (which == 1) kernels::floor_turbulence(box, s.phi, s.phi_n, s.phi_nm1, 1e-3, s.phi_k, 1e-10);
+      if (which == 2) kernels::max_viscosity_ratios(box, s.gamma, s.rho, s.phi, s.phi_n);
+    });
+  report_bandwidth(state, traffic[which] * sizeof(Real) * box.size());
+  state.counters["cells"] = double(box.size());
+}
+BENCHMARK(BM_KOmegaPointwise)->Args({1024, 1, 0})->Args({1024, 1, 1})->Args({1024, 1, 2})
+    ->Args({128, 0, 0})->Args({128, 0, 1})->Args({128, 0, 2})->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// "wall::cut_cells" on a body's surface in 2D: one piece per cell of a diagonal of an n x n grid
+// (the cells a wedge's side cuts), each reading its piece (6 values), the sample's six face
+// velocities, rho, mu, alpha and writing four values.
+void BM_CutWallValues(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  ScalarSetup s(n, true);
+  const int g = s.grid.metric().ng;
+  IndexList3 cells("bench::pieces", n);
+  VectorList area("bench::area", n), centroid("bench::centroid", n);
+  auto hc = Kokkos::create_mirror_view(cells);
+  auto ha = Kokkos::create_mirror_view(area);
+  auto hx = Kokkos::create_mirror_view(centroid);
+  const double h = 1.0 / n;
+  for (int m = 0; m < n; ++m) {
+    hc(m, 0) = g + m, hc(m, 1) = g, hc(m, 2) = g + m;
+    ha(m, 0) = -h, ha(m, 1) = 0, ha(m, 2) = h;  // the wall x = z, fluid above it
+    hx(m, 0) = (m + 0.75) * h, hx(m, 1) = 0.5, hx(m, 2) = (m + 0.75) * h;
+  }
+  Kokkos::deep_copy(cells, hc);
+  Kokkos::deep_copy(area, ha);
+  Kokkos::deep_copy(centroid, hx);
+  kernels::CutWallValues out{View1("bench::u_star", n), View1("bench::y_plus", n), View1("bench::mu_w", n),
+                             View1("bench::wetted", n)};
+  for (auto _ : state)
+    time_kernel(state, [&] {
+      kernels::cut_cell_wall_values(s.grid.metric(), n, cells, area, centroid, s.velocity, s.rho, s.gamma, s.phi,
+                                    Frame(), 1, kernels::WallLaw(), out);
+    });
+  report_bandwidth(state, 19.0 * sizeof(Real) * n);
+  state.counters["pieces"] = double(n);
+}
+BENCHMARK(BM_CutWallValues)->Arg(1024)->Arg(4096)->UseManualTime()->Unit(benchmark::kMillisecond);
 }  // namespace
 
 }  // namespace plunge::bench

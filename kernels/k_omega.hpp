@@ -35,7 +35,30 @@ struct KOmegaConstants {
   Real sigma = Real(0.5);       // omega's diffusivity mu + sigma mu_t
   Real sigma_star = Real(0.5);  // k's diffusivity mu + sigma* mu_t
   Real production_limit = 10;   // P <= production_limit beta* rho k omega
+  // Wilcox's low-Reynolds-number correction (1998, section 4.9; Fluent's "low-Re corrections"),
+  // off by default: with Re_T = rho k / (mu omega),
+  //   alpha* = (alpha*_0 + Re_T/R_k) / (1 + Re_T/R_k),  alpha*_0 = beta_0 / 3,   mu_t = alpha* rho k / omega
+  //   alpha  = (13/25) (alpha_0 + Re_T/R_omega) / (1 + Re_T/R_omega) / alpha*,  alpha_0 = 1/9
+  //   beta*  = (9/100) (4/15 + (Re_T/R_beta)^4) / (1 + (Re_T/R_beta)^4) f_beta*
+  // with R_k = 6, R_omega = 2.95, R_beta = 8; each tends to the standard value as Re_T grows.
+  int low_re = 0;
+  Real alpha0 = Real(1) / 9;
+  Real r_k = 6, r_omega = Real(2.95), r_beta = 8;
 };
+
+// The low-Reynolds-number factors at Re_T (KOmegaConstants::low_re): alpha* (mu_t's), the omega
+// production's alpha alpha* (what multiplies S^2 per unit rho), and beta* / (beta*_0 f_beta*).
+struct LowReFactors {
+  Real alpha_star, alpha_production, beta_star_factor;
+};
+KOKKOS_INLINE_FUNCTION LowReFactors low_re_factors(Real re_t, const KOmegaConstants& c) {
+  LowReFactors f;
+  const Real rk = re_t / c.r_k, rw = re_t / c.r_omega, rb = re_t / c.r_beta, rb4 = rb * rb * rb * rb;
+  f.alpha_star = (c.beta0 / 3 + rk) / (1 + rk);
+  f.alpha_production = c.alpha * (c.alpha0 + rw) / (1 + rw);  // alpha alpha*: alpha* cancels
+  f.beta_star_factor = (Real(4) / 15 + rb4) / (1 + rb4);
+  return f;
+}
 
 // f_beta* of Wilcox 1998: 1 where k and omega fall together (chi_k <= 0), up to 1.7 otherwise.
 KOKKOS_INLINE_FUNCTION Real f_beta_star(Real chi_k) {
@@ -76,6 +99,7 @@ struct KOmegaInputs {
   FaceField velocity;      // absolute (a gradient does not see the grid's uniform translation)
   CellField k, omega;      // the latest iterates
   CellField rho, mu_t;     // mixture density; eddy viscosity of the latest iterates
+  CellField mu;            // molecular viscosity (the low-Re correction's Re_T; empty without it)
   CellField fluid_fraction;  // empty: all fluid
   KOmegaConstants c;
   int is_2d = 0;
@@ -119,7 +143,12 @@ inline long k_omega_sources(const KOmegaInputs& inputs, const IndexBox& box, con
           const Real dw = (in.omega(i + bi, j + bj, k + bk) - in.omega(i - bi, j - bj, k - bk)) / h;
           dot += dk * dw;
         }
-        const Real beta_star = in.c.beta_star0 * f_beta_star(dot / (w * w * w));
+        Real beta_star = in.c.beta_star0 * f_beta_star(dot / (w * w * w)), alpha_production = in.c.alpha;
+        if (in.c.low_re) {
+          const LowReFactors lr = low_re_factors(rho * kk / (in.mu(i, j, k) * w), in.c);
+          beta_star *= lr.beta_star_factor;
+          alpha_production = lr.alpha_production;
+        }
         // chi_w = |Omega_ij Omega_jk S_ki| / (beta*_0 omega)^3.
         Real triple = 0;
         for (int a = 0; a < 3; ++a)
@@ -136,22 +165,27 @@ inline long k_omega_sources(const KOmegaInputs& inputs, const IndexBox& box, con
         }
         s.k_u(i, j, k) = production / rho;
         s.k_p(i, j, k) = -beta_star * w;
-        // alpha (omega / k) P with P = mu_t S^2 = rho (k / omega) S^2 is alpha rho S^2, unlimited
-        // (Menter, Kuntz and Langtry 2003 limit the production of k only).
-        s.omega_u(i, j, k) = in.c.alpha * s2 + beta * w * w;
+        // alpha (omega / k) P with P = mu_t S^2 = alpha* rho (k / omega) S^2 is alpha alpha* rho S^2,
+        // unlimited (Menter, Kuntz and Langtry 2003 limit the production of k only).
+        s.omega_u(i, j, k) = alpha_production * s2 + beta * w * w;
         s.omega_p(i, j, k) = -2 * beta * w;
       },
       limited);
   return limited;
 }
 
-// "k_omega::eddy_viscosity": mu_t = rho k / omega at the fluid cells of `box` (0 in solid cells).
+// "k_omega::eddy_viscosity": mu_t = alpha* rho k / omega at the fluid cells of `box` (0 in solid
+// cells), alpha* = 1 unless `c` asks the low-Re correction (which needs the molecular mu).
 inline void eddy_viscosity(const IndexBox& box, const CellField& k, const CellField& omega, const CellField& rho,
-                           const CellField& fluid_fraction, const CellField& mu_t) {
+                           const CellField& fluid_fraction, const CellField& mu_t, const CellField& mu = CellField(),
+                           const KOmegaConstants& constants = KOmegaConstants()) {
+  const KOmegaConstants c = constants;
   Kokkos::parallel_for(
       "k_omega::eddy_viscosity", policy(box), KOKKOS_LAMBDA(int i, int j, int kk) {
         const bool solid = fluid_fraction.data() && fluid_fraction(i, j, kk) <= 0;
-        mu_t(i, j, kk) = solid ? Real(0) : rho(i, j, kk) * k(i, j, kk) / omega(i, j, kk);
+        const Real nu_t = k(i, j, kk) / omega(i, j, kk);
+        const Real alpha_star = c.low_re ? low_re_factors(rho(i, j, kk) * nu_t / mu(i, j, kk), c).alpha_star : Real(1);
+        mu_t(i, j, kk) = solid ? Real(0) : alpha_star * rho(i, j, kk) * nu_t;
       });
 }
 

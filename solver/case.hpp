@@ -119,6 +119,7 @@ struct Turbulence {
   std::optional<double> reference_velocity;  // m/s; default: the body's initial speed
   std::optional<double> k;                   // m^2/s^2, replaces the intensity's
   std::optional<double> omega;               // 1/s, replaces the viscosity ratio's (uniform)
+  bool low_re = false;                       // Wilcox's low-Reynolds-number correction
 };
 enum class PressureSolverKind { jacobi_pcg, mg_pcg };
 const char* to_string(PressureSolverKind k);

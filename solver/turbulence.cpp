@@ -29,6 +29,7 @@ ScalarTransport::Options transport_options() {
 KOmegaModel::KOmegaModel(const Grid& grid, const Case& c, FlowFields& fields)
     : grid_(grid), f_(fields), k_ambient_(ambient_tke(c)), omega_given_(c.turbulence.omega.value_or(0)),
       viscosity_ratio_(c.turbulence.viscosity_ratio), transport_(grid, "k_omega", transport_options()) {
+  constants_.low_re = c.turbulence.low_re ? 1 : 0;
   auto cell = [&](const char* name) { return grid.make_cell_field(name); };
   k_old_ = cell("k_omega::k_old");
   omega_old_ = cell("k_omega::omega_old");
@@ -73,7 +74,8 @@ void KOmegaModel::initialise() {
 void KOmegaModel::update_viscosity() {
   const IndexBox all = grid_.range(Range::with_ghosts);
   kernels::ambient_omega(all, k_ambient_, viscosity_ratio_, omega_given_, f_.density, f_.viscosity, omega_ambient_);
-  kernels::eddy_viscosity(all, f_.tke, f_.omega, f_.density, f_.fluid_fraction, f_.eddy_viscosity);
+  kernels::eddy_viscosity(all, f_.tke, f_.omega, f_.density, f_.fluid_fraction, f_.eddy_viscosity, f_.viscosity,
+                          constants_);
   kernels::turbulent_diffusivity(all, f_.viscosity, f_.eddy_viscosity, 1, mu_eff_);
 }
 
@@ -122,13 +124,15 @@ TurbulenceStats KOmegaModel::advance(double dt, const kernels::BdfCoefficients& 
   model.omega = f_.omega;
   model.rho = f_.density;
   model.mu_t = f_.eddy_viscosity;
+  model.mu = f_.viscosity;
   model.fluid_fraction = f_.fluid_fraction;
   model.c = constants_;
   model.is_2d = grid_.is_2d() ? 1 : 0;
   for (int it = 0; it < source_iterations; ++it) {
     fill_k(f_.tke);
     fill_omega(f_.omega);
-    kernels::eddy_viscosity(all, f_.tke, f_.omega, f_.density, f_.fluid_fraction, f_.eddy_viscosity);
+    kernels::eddy_viscosity(all, f_.tke, f_.omega, f_.density, f_.fluid_fraction, f_.eddy_viscosity, f_.viscosity,
+                            constants_);
     kernels::turbulent_diffusivity(all, f_.viscosity, f_.eddy_viscosity, constants_.sigma, gamma_omega_);
     kernels::turbulent_diffusivity(all, f_.viscosity, f_.eddy_viscosity, constants_.sigma_star, gamma_k_);
     kernels::k_omega_sources(model, cells, sources_);

@@ -118,6 +118,7 @@ void boundary_and_initial_kernels(const solver::Grid& grid, Fields& f) {
   undisturbed_water_fraction(cells, g, level, f.fluid_fraction, f.alpha);
   for (int side = 0; side < 6; ++side) {
     fill_cell_ghosts(g, f.alpha, side, CellGhost::undisturbed_alpha, level, f.flux[side / 2]);
+    fill_cell_ghosts(g, f.x, side, CellGhost::inflow_values, level, f.flux[side / 2], f.r);
     for (int c = 0; c < 3; ++c) fill_velocity_ghosts(g, f.u[c], c, side, VelocityGhost::inlet, 0.1);
     outlet_hydrostatic_pressure(g, f.face_values[side / 2], side, level, 1000.0, 1.0, 9.81);
     extrapolate_outlet_face(g, f.u[side / 2], side);
@@ -232,6 +233,9 @@ void scalar_kernels(const solver::Grid& grid, Fields& f) {
   k_omega_sources(model, cells, out);
   eddy_viscosity(cells, f.x, f.r, f.rho, f.fluid_fraction, f.r_plus);
   turbulent_diffusivity(cells, f.mu, f.r_plus, 0.5, f.r_minus);
+  ambient_omega(cells, 0.1, 10, 0, f.rho, f.mu, f.r_plus);
+  floor_turbulence(cells, f.x, f.r, f.fluid_fraction, 1e-3, f.r_plus, 1e-10);
+  max_viscosity_ratios(cells, f.r_plus, f.mu, f.x, f.fluid_fraction);
 }
 
 // The wall treatment (its point functions through the kernel that samples them).
@@ -350,6 +354,13 @@ void body_kernels(const solver::Grid& grid, Fields& f) {
   const Real about[3] = {0.5, 0.5, 0.5};
   pressure_loads(s.size, s.cell, s.area_vector, s.centroid, f.p, about);
   viscous_loads(g, s.size, s.cell, s.area_vector, s.centroid, f.u, f.mu, Frame(), 0, about);
+  // The k-omega model's wall function on the same pieces, and its loads.
+  const int pieces = s.size > 0 ? s.size : 1;
+  const CutWallValues wall{View1("check::u_star", pieces), View1("check::y_plus", pieces),
+                           View1("check::mu_w", pieces), View1("check::wetted", pieces)};
+  cut_cell_wall_values(g, s.size, s.cell, s.area_vector, s.centroid, f.u, f.rho, f.mu, f.x, Frame(), 0, WallLaw(), wall);
+  wetted_y_plus(s.size, wall);
+  viscous_loads(g, s.size, s.cell, s.area_vector, s.centroid, f.u, f.mu, Frame(), 0, about, wall.wall_viscosity);
   Kokkos::View<int*, MemSpace> entries("check::probe_entries", s.size > 0 ? 1 : 0);
   Kokkos::View<Real*, MemSpace> values("check::probe_values", entries.extent(0));
   probe_pressures(entries, s.cell, f.p, values);

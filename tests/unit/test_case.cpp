@@ -165,3 +165,24 @@ TEST(CaseFile, RelativeStlPathIsTakenFromTheCaseFilesFolder) {
   }
   fs::remove_all(dir);
 }
+
+TEST(CaseFile, TurbulenceKeysAndTheAmbientTurbulence) {
+  // k-omega in still water needs an ambient turbulence it cannot take from a body's speed.
+  const std::string text = std::string(good) + "[turbulence]\nmodel = \"k_omega\"\n";
+  const std::string e = error_of(text);
+  EXPECT_NE(e.find("bad.toml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("turbulence.model: = \"k_omega\" needs an ambient turbulence"), std::string::npos) << e;
+  EXPECT_NE(e.find("reference_velocity"), std::string::npos) << e;
+  // k = 1.5 (intensity U)^2 from the reference velocity; k given instead.
+  const Case c = parse_case(text + "reference_velocity = 2.0\nintensity = 0.1\nlow_re = true\n", "good.toml");
+  EXPECT_EQ(c.turbulence.model, TurbulenceModel::k_omega);
+  EXPECT_DOUBLE_EQ(ambient_tke(c), 1.5 * 0.2 * 0.2);
+  EXPECT_TRUE(c.turbulence.low_re);
+  EXPECT_DOUBLE_EQ(ambient_tke(parse_case(text + "k = 0.3\n", "good.toml")), 0.3);
+  EXPECT_NE(error_of(text + "intensity = 0.0\n").find("turbulence.intensity: = 0 is outside (0, 1]"), std::string::npos);
+  EXPECT_NE(error_of(text + "k = -1.0\n").find("turbulence.k: = -1 is outside"), std::string::npos);
+  const std::string other = std::string(good) + "[turbulence]\nmodel = \"k_epsilon\"\n";
+  EXPECT_NE(error_of(other).find("turbulence.model: = \"k_epsilon\" is not one of \"laminar\", \"k_omega\""),
+            std::string::npos)
+      << error_of(other);
+}

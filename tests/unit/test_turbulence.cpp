@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <vector>
 
 using namespace plunge;
 using namespace plunge::solver;
@@ -16,7 +17,7 @@ namespace {
 
 // The still water of test_two_phase.cpp (a free surface inside a cell of a stretched z axis,
 // open top), at density ratio 1000 exactly, with the model on and k, omega given.
-std::string still_water_k_omega(double k0, double omega0) {
+std::string still_water_k_omega(double k0, double omega0, const std::string& extra = "") {
   std::ostringstream s;
   s << "[case]\nname = \"still_k_omega\"\n"
     << "[grid.x]\nlo = 0.0\nhi = 0.2\ncells = 20\n"
@@ -27,7 +28,7 @@ std::string still_water_k_omega(double k0, double omega0) {
     << "[water]\nlevel = 0.1013\n"
     << "[boundary]\nx_lo = \"wall_no_slip\"\nx_hi = \"wall_no_slip\"\nz_lo = \"wall_no_slip\"\nz_hi = \"pressure_outlet\"\n"
     << "[time]\nend = 1.0\ndt = 1e-3\nadaptive = true\ndt_max = 5e-3\n"
-    << "[turbulence]\nmodel = \"k_omega\"\nk = " << k0 << "\nomega = " << omega0 << "\n";
+    << "[turbulence]\nmodel = \"k_omega\"\nk = " << k0 << "\nomega = " << omega0 << "\n" << extra;
   return s.str();
 }
 
@@ -75,6 +76,71 @@ TEST(Turbulence, StillWaterWithKOmegaStaysStillAndDecaysAsWilcox) {
   EXPECT_LT(k_error, 1e-3);
   EXPECT_LT(w_error, 1e-3);
   EXPECT_EQ(floored, 0);
+}
+
+TEST(Turbulence, LowReynoldsDecayFollowsItsOwnOde) {
+  // The low-Re correction (docs/turbulence.md, section 2) in still water: homogeneous decay with
+  // Re_T = k / (omega nu) from 10 in the water (k0 = 1e-4 m^2/s^2, omega0 = 10 1/s) and 0.56 in
+  // the air, where alpha* and beta* differ from the standard values by 37% and 21% (water), 89%
+  // and 73% (air): dk/dt = -beta*(Re_T) omega k, domega/dt = -beta_0 omega^2, integrated here
+  // by RK4 on 1e5 steps per fluid, against every cell wholly in one fluid and 30 mm or more from
+  // the surface, within the 1e-3 of the standard decay test. The standard decay's k at the end is 13% lower (water), so the
+  // correction is what is measured.
+  const double k0 = 1e-4, omega0 = 10;
+  Simulation sim(parse_case(still_water_k_omega(k0, omega0, "low_re = true\n"), "still_low_re"));
+  std::ostringstream log;
+  sim.run("", log);
+  const double t = sim.time();
+  kernels::KOmegaConstants c;
+  c.low_re = 1;
+  auto ode = [&](double nu) {
+    double k = k0, w = omega0;
+    const int n = 100000;
+    const double h = t / n;
+    auto rhs = [&](double kk, double ww, double& dk, double& dw) {
+      const kernels::LowReFactors f = kernels::low_re_factors(kk / (ww * nu), c);
+      dk = -c.beta_star0 * f.beta_star_factor * ww * kk;
+      dw = -c.beta0 * ww * ww;
+    };
+    for (int m = 0; m < n; ++m) {
+      double k1, w1, k2, w2, k3, w3, k4, w4;
+      rhs(k, w, k1, w1);
+      rhs(k + 0.5 * h * k1, w + 0.5 * h * w1, k2, w2);
+      rhs(k + 0.5 * h * k2, w + 0.5 * h * w2, k3, w3);
+      rhs(k + h * k3, w + h * w3, k4, w4);
+      k += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      w += h / 6 * (w1 + 2 * w2 + 2 * w3 + w4);
+    }
+    return k;
+  };
+  const Fluids fl = sim.config().fluids;
+  const double k_water = ode(fl.water_viscosity / fl.water_density), k_air = ode(fl.air_viscosity / fl.air_density);
+  const IndexBox b = sim.grid().range(Range::interior);
+  auto k = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.fields().tke);
+  auto alpha = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.fields().alpha);
+  double err_water = 0, err_air = 0;
+  int n_water = 0, n_air = 0;
+  const std::vector<double>& z = sim.grid().nodes(2);
+  for (int kk = b.begin[2]; kk < b.end[2]; ++kk)
+    for (int i = b.begin[0]; i < b.end[0]; ++i) {
+      // The two fluids decay at different rates, and k diffuses across the surface between them
+      // (sqrt(nu_eff t) about 5 mm in the air): the cells within 30 mm of it are left out.
+      const int n = kk - Grid::ghosts;
+      if (std::fabs(0.5 * (z[n] + z[n + 1]) - 0.1013) < 0.03) continue;
+      const double a = alpha(i, b.begin[1], kk), v = k(i, b.begin[1], kk);
+      // Wholly one fluid: the mixture's nu is that fluid's to 1e-9.
+      if (a > 1 - 1e-12) err_water = std::max(err_water, std::fabs(v / k_water - 1)), ++n_water;
+      if (a < 1e-12) err_air = std::max(err_air, std::fabs(v / k_air - 1)), ++n_air;
+    }
+  const double standard = k0 * std::pow(1 + c.beta0 * omega0 * t, -c.beta_star0 / c.beta0);
+  std::cout << "[ k-omega ] low-Re decay to t = " << t << " s: k in the water " << k_water << " (standard model "
+            << standard << "), largest error " << err_water << " over " << n_water << " cells; in the air " << k_air
+            << ", largest error " << err_air << " over " << n_air << " cells\n";
+  ASSERT_GT(n_water, 100);
+  ASSERT_GT(n_air, 100);
+  EXPECT_LT(err_water, 1e-3);
+  EXPECT_LT(err_air, 1e-3);
+  EXPECT_GT(std::fabs(k_water / standard - 1), 0.05);  // the correction does change the decay
 }
 
 namespace {

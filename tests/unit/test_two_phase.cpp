@@ -83,6 +83,8 @@ TEST(TwoPhase, DamBreakFrontFollowsMartinMoyceCoarse) {
 // every later measured point within 5% on Z. Laminar (the model is not in the step yet; issue 18
 // asks the same with k-omega) and with the default mass transport of momentum, at a/16.
 TEST(TwoPhase, DamBreakFrontFollowsMartinMoyceOnTheirTimeOrigin) {
+  // Laminar. With k-omega (validation::dam_break_front's `model`) the front runs up to 12.5%
+  // behind at a/16 until the floor has its wall treatment (docs/validation.md).
   const validation::FrontHistory h = validation::dam_break_front(16, 0.25);
   std::vector<double> errors;
   double shift = 0;

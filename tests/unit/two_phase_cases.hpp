@@ -31,8 +31,11 @@ constexpr double dam_break_a = 0.05715;  // 2.25 in [m]
 
 // The dam-break tank: the column [0, a] x [0, 2a] in a 5a x 3a box with a no-slip floor (the
 // tank's), free-slip side walls (they see no flow along them before T = 3.4) and an open top.
-// `transport`: the momentum transport ("mass", the default, or "volume"; docs/validation.md).
-inline std::string dam_break_case(int cells_per_a, double end_T, const std::string& transport = "mass") {
+// `transport`: the momentum transport ("mass", the default, or "volume"; docs/validation.md);
+// `model`: the turbulence model, "laminar" or "k_omega" (the ambient turbulence 5% of the front's
+// speed scale sqrt(2 g a), 1.06 m/s: the water starts at rest and has no speed of its own).
+inline std::string dam_break_case(int cells_per_a, double end_T, const std::string& transport = "mass",
+                                  const std::string& model = "laminar") {
   const double a = dam_break_a;
   const double t_end = end_T / std::sqrt(2 * 9.81 / a);
   std::ostringstream s;
@@ -46,7 +49,9 @@ inline std::string dam_break_case(int cells_per_a, double end_T, const std::stri
     << "z_hi = \"pressure_outlet\"\n"
     << "[time]\nend = " << t_end << "\ndt = 1e-4\nadaptive = true\nmax_courant = 0.25\ndt_max = 1e-3\n"
     << "max_interface_courant = 0.25\n"
-    << "[solver]\nmax_outer = 2\nmomentum_transport = \"" << transport << "\"\n";
+    << "[solver]\nmax_outer = 2\nmomentum_transport = \"" << transport << "\"\n"
+    << "[turbulence]\nmodel = \"" << model << "\"\n";
+  if (model != "laminar") s << "reference_velocity = " << std::sqrt(2 * 9.81 * a) << "\n";
   return s.str();
 }
 
@@ -85,6 +90,7 @@ inline double surge_front(const solver::Simulation& sim, double band = 0) {
 struct FrontHistory {
   std::vector<double> T, Z;
   double wall_seconds = 0;
+  double max_ratio_water = 0;  // the largest mu_t / mu in the water over the run (k-omega)
   // Z at T, interpolated between the steps.
   double at(double t) const {
     size_t n = 1;
@@ -102,8 +108,8 @@ struct FrontHistory {
 
 // `band`: surge_front's, in units of a.
 inline FrontHistory dam_break_front(int cells_per_a, double band, const std::string& transport = "mass",
-                                    double end_T = 3.4) {
-  const solver::Case c = solver::parse_case(dam_break_case(cells_per_a, end_T, transport), "dam_break_test");
+                                    double end_T = 3.4, const std::string& model = "laminar") {
+  const solver::Case c = solver::parse_case(dam_break_case(cells_per_a, end_T, transport, model), "dam_break_test");
   solver::Simulation sim(c);
   const double tscale = std::sqrt(2 * 9.81 / dam_break_a);
   FrontHistory h;
@@ -111,7 +117,8 @@ inline FrontHistory dam_break_front(int cells_per_a, double band, const std::str
   h.Z.push_back(1);
   std::ostringstream log;
   const auto t0 = std::chrono::steady_clock::now();
-  sim.run("", log, [&](const solver::Simulation& s, const solver::StepStats&) {
+  sim.run("", log, [&](const solver::Simulation& s, const solver::StepStats& st) {
+    h.max_ratio_water = std::max(h.max_ratio_water, st.turbulence.max_ratio_water);
     h.T.push_back(s.time() * tscale);
     h.Z.push_back(surge_front(s, band * dam_break_a) / dam_break_a);
   });
