@@ -1,6 +1,7 @@
-// The wall treatment of the k-omega model (issue 18; docs/turbulence.md, section 4) as point
+// The wall treatment of the k-omega model (issue 18; docs/turbulence.md, section 3) as point
 // functions: the law of the wall for any first-cell y+ from the viscous sublayer to the log layer,
-// the friction velocity that a near-wall velocity implies, and omega's wall value.
+// the friction velocity that a near-wall velocity implies, and omega's wall value; and the
+// kernel that applies them on the body's surface pieces (cut_cell_wall_values).
 //
 // On Cartesian cells at the paper's spacing the first water cell beside the helicopter sits near
 // y+ = 1000 (the paper's y+ of 10 to 100 came from prism layers plunge does not have), and at a
@@ -92,7 +93,7 @@ struct CutWallValues {
 // the wall function's shear in the momentum predictor (whose wall stress is still
 // (mu + mu_t) u_P / d, some ln(E y+) times rho u*^2), they raised the 1 mm wedge drop's a_zmax
 // 2.8% over the laminar run's and made it move 1.1% with the ambient omega (commit 13089ce;
-// docs/turbulence.md, section 4).
+// docs/turbulence.md, section 3).
 inline void cut_cell_wall_values(const GridMetric& metric, int count, const IndexList3& cells,
                                  const VectorList& area_vector, const VectorList& centroid, const FaceField& u,
                                  const CellField& rho, const CellField& mu, const CellField& alpha, const Frame& frame,

@@ -213,7 +213,7 @@ StepStats FlowSolver::step(double dt, double dt_previous, bool first) {
   Frame frame = predict_body(dt);
   advance_interface(dt, st);
   update_mixture_properties();
-  if (turbulence_) turbulence_->update_viscosity();  // mu_t = rho k / omega with the new rho
+  if (turbulence_) turbulence_->update_viscosity();  // mu_t with the new rho
   const kernels::PoissonOperator op = assemble_pressure_operator(st);
   if (coupling_) update_fluid_response(op, st);
   const BdfCoefficients bdf = BdfCoefficients::for_step(dt, dt_previous, first);
@@ -452,7 +452,6 @@ void FlowSolver::update_turbulence(double dt, const BdfCoefficients& bdf, const 
   compute_fluxes(f_.velocity, work_.flux, frame);
   // The wall function sees the body as committed (the restart recomputes it so: restored()).
   st.turbulence = turbulence_->advance(dt, bdf, work_.flux, bc_, coupling_ ? coupling_->frame(false) : Frame());
-  st.turbulent = true;
 }
 
 void FlowSolver::finish_step(double dt, const Frame& frame, StepStats& st) {

@@ -79,8 +79,7 @@ struct StepStats {
   double body_residual = 0;        // relative change of the body's acceleration, last outer iteration
   int response_solves = 0;         // Poisson solves for the fluid response (update_fluid_response)
   int response_iterations = 0;     // their CG iterations
-  bool turbulent = false;          // a turbulence model ran (then `turbulence` holds its numbers)
-  TurbulenceStats turbulence;
+  TurbulenceStats turbulence;      // the k-omega phase's numbers (zeros when laminar)
 };
 
 using kernels::BdfCoefficients;  // the time derivative of the step (kernels/bdf.hpp)

@@ -1,7 +1,6 @@
 #include "solver/turbulence.hpp"
 
-#include "kernels/projection.hpp"
-#include "solver/printable.hpp"
+#include "kernels/compat.hpp"
 
 #include <Kokkos_Timer.hpp>
 

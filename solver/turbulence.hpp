@@ -40,7 +40,7 @@ class KOmegaModel {
   // The cut cells' centroids (the transport's second-order stencils at the body; empty: none).
   void set_centroids(const kernels::CutCentroids& centroids) { centroids_ = centroids; }
   // The body's surface pieces (their cut cells, area vectors S out of the body, centroids): the
-  // wall function's samples (docs/turbulence.md, section 4).
+  // wall function's samples (docs/turbulence.md, section 3).
   void set_wall(int count, const IndexList3& cells, const VectorList& area_vector, const VectorList& centroid);
   // The wall function at the body for the current velocity and mixture, the body moving as
   // `frame` says: u*, y+ and the wall viscosity of the loads.
