@@ -108,7 +108,7 @@ BENCHMARK(BM_KOmegaPointwise)->Args({1024, 1, 0})->Args({1024, 1, 1})->Args({102
 
 // "wall::cut_cells" on a body's surface in 2D: one piece per cell of a diagonal of an n x n grid
 // (the cells a wedge's side cuts), each reading its piece (6 values), the sample's six face
-// velocities, rho, mu, alpha and writing four values.
+// velocities, rho, mu, alpha and writing four values, and the wall cells' six.
 void BM_CutWallValues(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   ScalarSetup s(n, true);
@@ -129,12 +129,20 @@ void BM_CutWallValues(benchmark::State& state) {
   Kokkos::deep_copy(centroid, hx);
   kernels::CutWallValues out{View1("bench::u_star", n), View1("bench::y_plus", n), View1("bench::mu_w", n),
                              View1("bench::wetted", n)};
+  // The wall cells' values too, as the k-omega model asks them (omega, production, friction).
+  kernels::CutWallCells wall_cells;
+  wall_cells.omega = s.grid.make_cell_field("bench::wall_omega");
+  wall_cells.production = s.grid.make_cell_field("bench::wall_production");
+  wall_cells.friction.coefficient = s.grid.make_cell_field("bench::wall_friction");
+  for (int a = 0; a < 3; ++a) wall_cells.friction.normal[a] = s.grid.make_cell_field("bench::wall_friction_normal");
   for (auto _ : state)
     time_kernel(state, [&] {
-      kernels::cut_cell_wall_values(s.grid.metric(), n, cells, area, centroid, s.velocity, s.rho, s.gamma, s.phi,
-                                    Frame(), 1, kernels::WallLaw(), out);
+      kernels::cut_cell_wall_values(s.grid.metric(), n, cells, area, centroid, s.velocity, FaceField(), s.rho, s.gamma, s.phi,
+                                    Frame(), 1, kernels::WallLaw(), 0.072, 0.09, out, wall_cells);
     });
-  report_bandwidth(state, 19.0 * sizeof(Real) * n);
+  // Reads: the piece (6), six face velocities, rho, mu, alpha; writes: 4 per piece and 6 atomic
+  // read-modify-writes of the sample cell (12).
+  report_bandwidth(state, 31.0 * sizeof(Real) * n);
   state.counters["pieces"] = double(n);
 }
 BENCHMARK(BM_CutWallValues)->Arg(1024)->Arg(4096)->UseManualTime()->Unit(benchmark::kMillisecond);

@@ -3,7 +3,9 @@
 #include "bodies/cut_cells.hpp"
 
 #include "bodies/stl_surface.hpp"
+#include "kernels/boundary_fill.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -499,6 +501,22 @@ CutCellGeometry compute(const GridMetric& metric, const Sampler& sampler, const 
   return geo;
 }
 
+// Max |f(r) - f(wrapped r)| over the box, r's index along `axis` wrapped onto the n cells
+// (or n + 1 faces) from `first`.
+double largest_wrap_difference(const View3& f, const IndexBox& box, int axis, int first, int n) {
+  double m = 0;
+  Kokkos::parallel_reduce(
+      "bodies::periodic_mismatch", policy(box),
+      KOKKOS_LAMBDA(int i, int j, int k, double& acc) {
+        int idx[3] = {i, j, k};
+        idx[axis] = first + kernels::periodic_index(idx[axis] - first, n);
+        const double d = kmath::abs(f(i, j, k) - f(idx[0], idx[1], idx[2]));
+        acc = d > acc ? d : acc;
+      },
+      Kokkos::Max<double>(m));
+  return m;
+}
+
 }  // namespace cut_cells_detail
 
 using cut_cells_detail::check_arguments;
@@ -529,6 +547,14 @@ CutCellGeometry compute_cut_cells(const GridMetric& metric, const LatticeSampler
       throw std::invalid_argument("compute_cut_cells: the lattice's phi has extents " + extents(sampler.phi) +
                                   ", expected s (n + 2 ghosts) + 1 per axis");
   return compute(metric, sampler, fluid_fraction, aperture, options);
+}
+
+double periodic_mismatch(const GridMetric& metric, int axis, const CellField& fluid_fraction, const FaceField& aperture) {
+  using namespace cut_cells_detail;
+  const int ng = metric.ng, n = metric.n[axis];
+  double m = largest_wrap_difference(fluid_fraction, cells_with_ghosts(metric), axis, ng, n);
+  for (int d = 0; d < 3; ++d) m = std::max(m, largest_wrap_difference(aperture[d], faces_with_ghosts(metric, d), axis, ng, n));
+  return m;
 }
 
 CutCellGeometry compute_cut_cells(const GridMetric& metric, const TriangleMesh& mesh, const CellField& fluid_fraction,

@@ -796,4 +796,11 @@ CutCellGeometry compute_cut_cells(const GridMetric& metric, const LatticeSampler
                                   const CellField& fluid_fraction, const FaceField& aperture,
                                   const CutCellOptions& options = {});
 
+// The largest difference between the geometry of the ghost layers beyond a periodic pair of
+// sides (axis `axis`) and the cells and faces they wrap to (kernels::periodic_index): fluid
+// fractions and apertures. The geometry is computed at every cell's own position, so a body that
+// crosses a periodic side must itself repeat with the domain's period, or the seam's cells see
+// another body than the other side's (solver/body_motion.cpp refuses it).
+double periodic_mismatch(const GridMetric& metric, int axis, const CellField& fluid_fraction, const FaceField& aperture);
+
 }  // namespace plunge::bodies

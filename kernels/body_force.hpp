@@ -64,6 +64,36 @@ KOKKOS_INLINE_FUNCTION void cell_centre_velocity(const FaceField& u, int i, int 
   out[2] = 0.5 * (u.z(i, j, k) + u.z(i, j, k + 1));
 }
 
+// The fluid's velocity in cell (i, j, k) from its open faces: per axis the aperture-weighted
+// mean of its two faces (a closed face holds the body's velocity, not the fluid's); with both
+// faces closed, their mean. Without apertures, cell_centre_velocity.
+KOKKOS_INLINE_FUNCTION void open_cell_velocity(const FaceField& u, const FaceField& aperture, int i, int j, int k,
+                                               int is_2d, Real out[3]) {
+  cell_centre_velocity(u, i, j, k, is_2d, out);
+  if (!aperture.x.data()) return;
+  for (int a = 0; a < 3; ++a) {
+    if (is_2d && a == 1) continue;
+    const int ai = (a == 0), aj = (a == 1), ak = (a == 2);
+    const Real lo = aperture[a](i, j, k), hi = aperture[a](i + ai, j + aj, k + ak);
+    if (lo + hi > 0) out[a] = (lo * u[a](i, j, k) + hi * u[a](i + ai, j + aj, k + ak)) / (lo + hi);
+  }
+}
+
+// The velocity of cell idx relative to the wall at xs (moving as the frame), less its part along
+// the unit normal n.
+KOKKOS_INLINE_FUNCTION void tangential_velocity(const FaceField& u, const FaceField& aperture, const int idx[3],
+                                                const Real xs[3], const Real n[3], const Frame& fr, int is_2d,
+                                                Real du_t[3]) {
+  Real uc[3];
+  open_cell_velocity(u, aperture, idx[0], idx[1], idx[2], is_2d, uc);
+  Real du[3], dn = 0;
+  for (int a = 0; a < 3; ++a) {
+    du[a] = uc[a] - fr.velocity_at(xs, a);
+    dn += du[a] * n[a];
+  }
+  for (int a = 0; a < 3; ++a) du_t[a] = du[a] - dn * n[a];
+}
+
 // Viscous force and moment of the wall shear tau = mu du_t / d on each piece of the embedded
 // surface (S, its centroid x_S, its cut cell). The fluid sample is the cut cell's centre when it
 // lies at least a quarter of the cell width out of the wall along n = S / |S|; otherwise (a cell
@@ -84,7 +114,7 @@ struct WallSample {
 };
 KOKKOS_INLINE_FUNCTION bool wall_sample(const GridMetric& g, const IndexList3& cells, const VectorList& area_vector,
                                         const VectorList& centroid, const FaceField& u, const Frame& fr, int is_2d,
-                                        int n, WallSample& w) {
+                                        int n, WallSample& w, const FaceField& aperture = FaceField()) {
   const Real s[3] = {area_vector(n, 0), area_vector(n, 1), area_vector(n, 2)};
   w.area = kmath::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
   if (!(w.area > 0)) return false;
@@ -110,23 +140,17 @@ KOKKOS_INLINE_FUNCTION bool wall_sample(const GridMetric& g, const IndexList3& c
   }
   if (!(d > 0)) return false;
   w.d = d;
-  Real uc[3];
-  cell_centre_velocity(u, idx[0], idx[1], idx[2], is_2d, uc);
-  Real du[3], dn = 0;
-  for (int a = 0; a < 3; ++a) {
-    du[a] = uc[a] - fr.velocity_at(xs, a);
-    dn += du[a] * nn[a];
-  }
-  for (int a = 0; a < 3; ++a) w.du_t[a] = du[a] - dn * nn[a];
+  tangential_velocity(u, aperture, idx, xs, nn, fr, is_2d, w.du_t);
   return true;
 }
 
 // `wall_viscosity`, when given, replaces mu at each piece's sample: the k-omega model's wall
-// function, mu_w = rho u*^2 d / |du_t|, so that the wall shear is rho u*^2.
+// function, mu_w = rho u*^2 d / |du_t|, so that the wall shear is rho u*^2; its samples' velocity
+// is then their open faces' (the apertures given, kernels/wall_function.hpp).
 inline BodyLoads viscous_loads(const GridMetric& metric, int count, const IndexList3& cells,
                                const VectorList& area_vector, const VectorList& centroid, const FaceField& u,
                                const CellField& mu, const Frame& frame, int is_2d, const Real about[3],
-                               const View1& wall_viscosity = View1()) {
+                               const View1& wall_viscosity = View1(), const FaceField& aperture = FaceField()) {
   if (count == 0) return {};
   const GridMetric g = metric;
   const Frame fr = frame;
@@ -137,7 +161,7 @@ inline BodyLoads viscous_loads(const GridMetric& metric, int count, const IndexL
       "body::viscous_loads", Kokkos::RangePolicy<ExecSpace>(0, count),
       KOKKOS_LAMBDA(int n, Sums<6>& acc) {
         WallSample w;
-        if (!wall_sample(g, cells, area_vector, centroid, u, fr, is_2d, n, w)) return;
+        if (!wall_sample(g, cells, area_vector, centroid, u, fr, is_2d, n, w, aperture)) return;
         const Real mu_w = given ? wall_viscosity(n) : mu(w.idx[0], w.idx[1], w.idx[2]);
         const Real k_wall = mu_w * w.area / w.d;
         // The fluid drags the wall along its relative tangential motion.

@@ -21,6 +21,17 @@
 
 namespace plunge::kernels {
 
+// The wall friction of the body's cut-cell wall under the k-omega model's wall function
+// (kernels/wall_function.hpp, cut_cell_wall_values), per cell: the shear rho u*^2 of the law on
+// the true area |S| of the pieces the cell samples, a force per volume -K (u - u_wall)_t. It
+// replaces the staircase's wall edges (add_diffusion), whose stress (mu + mu_t) u_P / h is some
+// ln(E y+) times rho u*^2 once mu_t has its log-layer value, and which see the wall a whole cell
+// away whatever the cut (docs/turbulence.md, section 3).
+struct WallFriction {
+  CellField coefficient;  // K: the sum over the pieces sampled here of rho u*^2 / |du_t| |S| / V [kg/(m^3 s)]
+  CellField normal[3];    // the same sum with each term times the piece's unit normal n_a
+};
+
 struct MomentumInputs {
   GridMetric g;
   FaceField uk;    // latest outer iterate: advecting velocity and explicit terms
@@ -34,6 +45,7 @@ struct MomentumInputs {
   Real mean_pressure_gradient[3] = {0, 0, 0};
   FaceField rho_g;        // face weights rho_g,f (kernels/gravity_density.hpp); empty: rho_f
   FaceField aperture;     // open-area fraction of the faces (cut cells); empty: all open
+  WallFriction wall_friction;  // empty: the staircase's wall edges (laminar)
   Frame frame;            // motion of the mesh: convection uses u - u_grid, rotation adds omega x u
   Real c0, c1, c2;        // BDF coefficients
   Real inv_dt;
@@ -182,6 +194,13 @@ KOKKOS_INLINE_FUNCTION void add_diffusion(const MomentumInputs& in, int c, int a
     // Cell centres on either side: normal stress 2 mu du_c/dx_c (the transpose part included).
     mu_m = 2 * (in.mu(i - ci, j - cj, k - ck));
     mu_p = 2 * (in.mu(i, j, k));
+    // Nor does a staircase riser (the face ahead inside the body) where the wall friction acts:
+    // 2 (mu + mu_t) u_P / h^2 there was a drag some hundred times the driving gradient of a
+    // channel 10 degrees to the grid (docs/turbulence.md, section 3).
+    if (in.wall_friction.coefficient.data()) {
+      if (closed_face(in, c, i, j, k, a, 1)) mu_p = 0;
+      if (closed_face(in, c, i, j, k, a, -1)) mu_m = 0;
+    }
   } else {
     const int ai = (a == 0), aj = (a == 1), ak = (a == 2);
     // Edges: the mean of the four cells around each.
@@ -189,6 +208,12 @@ KOKKOS_INLINE_FUNCTION void add_diffusion(const MomentumInputs& in, int c, int a
                    in.mu(i - ci + ai, j - cj + aj, k - ck + ak));
     mu_m = 0.25 * (in.mu(i, j, k) + in.mu(i - ci, j - cj, k - ck) + in.mu(i - ai, j - aj, k - ak) +
                    in.mu(i - ci - ai, j - cj - aj, k - ck - ak));
+    // A wall edge (the neighbour face inside the body) carries no stress where the wall friction
+    // takes the wall's shear (add_wall_friction).
+    if (in.wall_friction.coefficient.data()) {
+      if (closed_face(in, c, i, j, k, a, 1)) mu_p = 0;
+      if (closed_face(in, c, i, j, k, a, -1)) mu_m = 0;
+    }
     // Transpose part, explicit: du_a/dx_c on the same two edges.
     const View3& ua = in.uk[a];
     const Real dc = in.g.centre_distance(c, idx[c]);
@@ -200,6 +225,47 @@ KOKKOS_INLINE_FUNCTION void add_diffusion(const MomentumInputs& in, int c, int a
   row.ap += dm + dp;
   row.anb[2 * a] += dm;
   row.anb[2 * a + 1] += dp;
+}
+
+// The cut-cell wall's friction (WallFriction) on the u_c point between the cells idx_c - 1 and
+// idx_c: each cell's force K V goes to its two faces along c in proportion to their apertures (a
+// closed face, whose velocity is the wall's, takes none), divided by the control volume; the
+// tangential part of u - u_wall, (1 - n_c^2) (u_c - u_wall,c) - n_c sum_{a != c} n_a (u_a -
+// u_wall,a), is implicit in u_c and explicit in the other components, with n the cells'
+// friction-weighted mean normal.
+KOKKOS_INLINE_FUNCTION void add_wall_friction(const MomentumInputs& in, int c, int i, int j, int k, const int idx[3],
+                                              Real inv_rho, const Real r[3], MomentumRow& row) {
+  const WallFriction& f = in.wall_friction;
+  if (!f.coefficient.data()) return;
+  const int ci = (c == 0), cj = (c == 1), ck = (c == 2);
+  const Real cv = in.g.centre_distance(c, idx[c]);
+  Real kf = 0, kn[3] = {0, 0, 0};
+  for (int side = 0; side < 2; ++side) {  // the cell below the point (0) and above it (1)
+    const int ii = i - ci * (1 - side), jj = j - cj * (1 - side), kk = k - ck * (1 - side);
+    const Real kc = f.coefficient(ii, jj, kk);
+    if (!(kc > 0)) continue;
+    Real share = Real(0.5);
+    if (in.aperture.x.data()) {
+      const Real lo = in.aperture[c](ii, jj, kk), hi = in.aperture[c](ii + ci, jj + cj, kk + ck);
+      share = lo + hi > 0 ? (side == 0 ? hi : lo) / (lo + hi) : Real(0);
+    }
+    const Real weight = share * in.g.width[c](idx[c] - 1 + side) / cv;
+    kf += weight * kc;
+    for (int a = 0; a < 3; ++a) kn[a] += weight * f.normal[a](ii, jj, kk);
+  }
+  if (!(kf > 0)) return;
+  const Real norm = kmath::sqrt(kn[0] * kn[0] + kn[1] * kn[1] + kn[2] * kn[2]);
+  Real n[3] = {0, 0, 0};
+  if (norm > 0)
+    for (int a = 0; a < 3; ++a) n[a] = kn[a] / norm;
+  Real cross = 0;  // sum over a != c of n_a (u_a - u_wall,a) at the point
+  for (int a = 0; a < 3; ++a) {
+    if (a == c || (in.is_2d && a == 1) || n[a] == 0) continue;
+    cross += n[a] * (velocity_at_face(in, c, a, i, j, k) - in.frame.velocity_at(r, a));
+  }
+  const Real tangential = 1 - n[c] * n[c];
+  row.ap += inv_rho * kf * tangential;
+  row.src += inv_rho * kf * (tangential * in.frame.velocity_at(r, c) + n[c] * cross);
 }
 
 // Time: BDF2 on the velocity history of the mass the face holds now. Where the VOF step added
@@ -262,6 +328,7 @@ KOKKOS_INLINE_FUNCTION MomentumRow momentum_row(const MomentumInputs& in, int c,
     add_convection(in, c, a, i, j, k, idx, r, hm, hp, row);
     add_diffusion(in, c, a, i, j, k, idx, inv_rho, hm, hp, cv_width(in.g, c, a, idx[a]), row);
   }
+  add_wall_friction(in, c, i, j, k, idx, inv_rho, r, row);
   add_time_history(in, c, i, j, k, rho_f, inv_rho, r, row);
   add_pressure_and_gravity(in, c, i, j, k, idx, inv_rho, row);
   relax_row(in, c, i, j, k, row);

@@ -16,6 +16,7 @@
 
 #include "kernels/body_force.hpp"
 #include "kernels/compat.hpp"
+#include "kernels/momentum.hpp"
 #include "kernels/types.hpp"
 
 namespace plunge::kernels {
@@ -63,6 +64,14 @@ KOKKOS_INLINE_FUNCTION Real wall_omega(Real u_star, Real y, Real nu, Real beta0,
   return kmath::sqrt(viscous * viscous + log_layer * log_layer);
 }
 
+// dU+/dy+ of the blended law (central difference, 1e-4 of y+ either side): 1 in the viscous
+// sublayer, 1 / (kappa y+) in the log layer.
+KOKKOS_INLINE_FUNCTION Real wall_u_plus_slope(Real y_plus, const WallLaw& law) {
+  const Real h = Real(1e-4) * (y_plus > Real(1e-3) ? y_plus : Real(1e-3));
+  const Real lo = y_plus - h > 0 ? y_plus - h : Real(0);
+  return (wall_u_plus(y_plus + h, law) - wall_u_plus(lo, law)) / (y_plus + h - lo);
+}
+
 // "wall::values": for each wall sample n (the speed parallel to the wall relative to it, the
 // distance from the wall, the kinematic viscosity), the friction velocity and omega's wall value:
 // the form in which the wall kernels of the domain sides and the cut cells will call the law.
@@ -77,6 +86,15 @@ inline void wall_values(const View1& speed, const View1& distance, const View1& 
       });
 }
 
+// The body's wall function in the cells that sample it (body_force.hpp, wall_sample): omega's
+// wall value and k's production (the DomainWallValues fields, so that the sources of
+// kernels/k_omega.hpp treat both walls alike), and the wall friction the momentum predictor
+// applies there (kernels/momentum.hpp, WallFriction).
+struct CutWallCells {
+  CellField omega, production;  // as DomainWallValues' (the larger over the pieces sampled here)
+  WallFriction friction;
+};
+
 // The wall function on the pieces of the embedded surface, per piece n (count entries).
 struct CutWallValues {
   View1 u_star;          // friction velocity [m/s]
@@ -89,25 +107,29 @@ struct CutWallValues {
 // its neighbour off the wall when the cut cell is mostly solid) at distance d with tangential
 // speed |du_t| relative to the wall; u* from the law there, y+ and the wall viscosity. A piece
 // without a sample gets zeros (no wall shear).
-// Not yet here: omega's wall value and k's log-layer production in the samples. Pinned without
-// the wall function's shear in the momentum predictor (whose wall stress is still
-// (mu + mu_t) u_P / d, some ln(E y+) times rho u*^2), they raised the 1 mm wedge drop's a_zmax
-// 2.8% over the laminar run's and made it move 1.1% with the ambient omega (commit 13089ce;
-// docs/turbulence.md, section 3).
+// With `cell_out` (fields zeroed by the caller): the sample cell's omega wall value and k's
+// production at the distance d, as on the domain walls (domain_wall_values), and the piece's
+// wall friction rho u*^2 / |du_t| |S| / V added to the cell's. Without the friction in the
+// momentum predictor, whose staircase wall stress (mu + mu_t) u_P / h is some ln(E y+) times
+// rho u*^2 once mu_t has its log-layer value, the pinned omega had raised the 1 mm wedge drop's
+// a_zmax 2.8% over the laminar run's (commit 13089ce; docs/turbulence.md, section 3).
 inline void cut_cell_wall_values(const GridMetric& metric, int count, const IndexList3& cells,
                                  const VectorList& area_vector, const VectorList& centroid, const FaceField& u,
-                                 const CellField& rho, const CellField& mu, const CellField& alpha, const Frame& frame,
-                                 int is_2d, const WallLaw& law, const CutWallValues& out) {
+                                 const FaceField& aperture, const CellField& rho, const CellField& mu,
+                                 const CellField& alpha, const Frame& frame, int is_2d, const WallLaw& law, Real beta0,
+                                 Real beta_star0, const CutWallValues& out, const CutWallCells& cell_out) {
   if (count == 0) return;
   const GridMetric g = metric;
   const Frame fr = frame;
   const WallLaw wl = law;
   const CutWallValues o = out;
+  const CutWallCells c = cell_out;
+  const bool in_cells = c.friction.coefficient.data() != nullptr;
   Kokkos::parallel_for(
       "wall::cut_cells", Kokkos::RangePolicy<ExecSpace>(0, count), KOKKOS_LAMBDA(int n) {
         WallSample w;
         o.u_star(n) = o.y_plus(n) = o.wall_viscosity(n) = o.wetted_area(n) = 0;
-        if (!wall_sample(g, cells, area_vector, centroid, u, fr, is_2d, n, w)) return;
+        if (!wall_sample(g, cells, area_vector, centroid, u, fr, is_2d, n, w, aperture)) return;
         const int i = w.idx[0], j = w.idx[1], k = w.idx[2];
         const Real r = rho(i, j, k), nu = mu(i, j, k) / r;
         const Real speed = kmath::sqrt(w.du_t[0] * w.du_t[0] + w.du_t[1] * w.du_t[1] + w.du_t[2] * w.du_t[2]);
@@ -117,16 +139,30 @@ inline void cut_cell_wall_values(const GridMetric& metric, int count, const Inde
         // Still fluid (no shear): the laminar wall viscosity, which the limit u* -> 0 gives.
         o.wall_viscosity(n) = speed > 0 ? r * us * us * w.d / speed : mu(i, j, k);
         o.wetted_area(n) = alpha(i, j, k) >= Real(0.5) ? w.area : Real(0);
+        if (!in_cells) return;
+        Real slope = wall_u_plus_slope(o.y_plus(n), wl);
+        slope = slope < 0 ? Real(0) : (slope > 1 ? Real(1) : slope);
+        Kokkos::atomic_fetch_max(&c.omega(i, j, k), wall_omega(us, w.d, nu, beta0, beta_star0, wl));
+        Kokkos::atomic_fetch_max(&c.production(i, j, k), r * us * us * us * us / nu * slope * (1 - slope));
+        // The friction acts on the fluid against the wall, the piece's own cut cell, with the
+        // speed of that cell's open faces (the shear rho u*^2 comes from the sample): with the
+        // sample's cell instead (one cell off the wall where the cut cell is mostly solid), the
+        // cut cell's fluid slid along the wall freely and the channel's U_b+ came 2.5% high
+        // against 1.6% (tests/unit/test_channel.cpp).
+        int t[3];
+        for (int a = 0; a < 3; ++a) t[a] = cells(n, a);
+        const Real xs[3] = {centroid(n, 0), centroid(n, 1), centroid(n, 2)};
+        Real du_t[3];
+        tangential_velocity(u, aperture, t, xs, w.normal, fr, is_2d, du_t);
+        const Real cut_speed = kmath::sqrt(du_t[0] * du_t[0] + du_t[1] * du_t[1] + du_t[2] * du_t[2]);
+        const Real friction = (cut_speed > 0 && speed > 0 ? r * us * us / cut_speed : mu(i, j, k) / w.d) * w.area /
+                              (g.width[0](t[0]) * g.width[1](t[1]) * g.width[2](t[2]));
+        Kokkos::atomic_add(&c.friction.coefficient(t[0], t[1], t[2]), friction);
+        for (int a = 0; a < 3; ++a)
+          Kokkos::atomic_add(&c.friction.normal[a](t[0], t[1], t[2]), friction * w.normal[a]);
       });
 }
 
-// dU+/dy+ of the blended law (central difference, 1e-4 of y+ either side): 1 in the viscous
-// sublayer, 1 / (kappa y+) in the log layer.
-KOKKOS_INLINE_FUNCTION Real wall_u_plus_slope(Real y_plus, const WallLaw& law) {
-  const Real h = Real(1e-4) * (y_plus > Real(1e-3) ? y_plus : Real(1e-3));
-  const Real lo = y_plus - h > 0 ? y_plus - h : Real(0);
-  return (wall_u_plus(y_plus + h, law) - wall_u_plus(lo, law)) / (y_plus + h - lo);
-}
 
 // The wall function on the domain's no-slip sides (docs/turbulence.md, section 3), in cell
 // fields: omega and production hold the wall values in the cells beside such a side (0 in every

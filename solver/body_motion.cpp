@@ -73,6 +73,17 @@ BodyMotion::BodyMotion(const Grid& grid, const Case& c, const CellField& fluid_f
   if (b.type != BodyType::none && geometry_.surface.size == 0)
     throw std::runtime_error(c.source + ": [body] lies outside the grid (no cut cells): check body.position" +
                              (b.type == BodyType::stl ? " and the units of " + b.stl_file + " (metres)" : std::string()));
+  // A body across a periodic pair of sides must repeat with the domain (bodies::periodic_mismatch):
+  // 1e-9 of a cell's fraction is far above the cut geometry's round-off.
+  for (int d = 0; d < 3 && b.type != BodyType::none; ++d) {
+    if (!c.boundaries.periodic(d)) continue;
+    const double m = bodies::periodic_mismatch(grid.metric(), d, fluid_fraction, aperture);
+    if (m > 1e-9)
+      throw std::runtime_error(c.source + ": [body] crosses the periodic " + std::string(1, "xyz"[d]) +
+                               " sides but does not repeat with the domain's period along " + std::string(1, "xyz"[d]) +
+                               " (its cut cells beyond one side differ from those inside the other by up to " +
+                               std::to_string(m) + " of a cell): make the body periodic, or keep it clear of those sides");
+  }
 
   auto centroid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), geometry_.surface.centroid);
   surface_points_.resize(geometry_.surface.size);

@@ -85,7 +85,8 @@ kernels::BodyLoads FlowSolver::loads(const Frame& frame, kernels::BodyLoads* vis
       kernels::viscous_loads(grid_.metric(), body_.count, body_.cells, body_.area_vector, body_.centroid, f_.velocity,
                              turbulence_ ? turbulence_->effective_viscosity() : f_.viscosity, frame,
                              grid_.is_2d() ? 1 : 0, coupling_->centre_of_mass(),
-                             turbulence_ ? turbulence_->wall_viscosity() : View1());
+                             turbulence_ ? turbulence_->wall_viscosity() : View1(),
+                             turbulence_ ? f_.aperture : FaceField());
   for (int a = 0; a < 3; ++a) {
     total.force[a] += v.force[a];
     total.moment[a] += v.moment[a];
@@ -382,6 +383,7 @@ kernels::MomentumInputs FlowSolver::momentum_inputs(double dt, const BdfCoeffici
   for (int a = 0; a < 3; ++a) in.mean_pressure_gradient[a] = case_.boundaries.mean_pressure_gradient[a];
   in.rho_g = gravity_.rho_g;
   in.aperture = f_.aperture;
+  if (turbulence_) in.wall_friction = turbulence_->wall_friction();
   in.frame = frame;
   in.c0 = bdf.c0;
   in.c1 = bdf.c1;

@@ -10,8 +10,10 @@
 //     and its copy at the peak ([output] snapshot_at_peak)             = 14 (17)
 //   k-omega model (solver/turbulence.cpp): histories, ambient values, diffusivities, mu + mu_t,
 //     four sources 13 cell; its ScalarTransport's phi_k and gradient 4 cell = 17; with a body,
-//     the cut cells' centroids 3 cell + 6 face components (2 face)      =  9; with a no-slip
-//     side, the domain walls' omega, production, viscosity and y+ 4 cell =  4
+//     the cut cells' centroids 3 cell + 6 face components (2 face)      =  9, and the wall
+//     friction and its normal 4 cell                                      =  4; the wall cells'
+//     omega and production 2 cell (with a no-slip side or a body)        =  2; with a no-slip
+//     side, the domain walls' viscosity and y+ 2 cell                    =  2
 //   FlowSolver work (solver/flow_solver.cpp)       4 face + 3 cell      = 15   (u_n, u_iter, u_star, flux; rhs, p_corr, surface_outflow)
 //     density_old (momentum_transport = "mass")    1 cell               =  1
 //     outlet pressures held, target, delta         3 face               =  9
@@ -78,11 +80,12 @@ MemoryEstimate estimate_memory(const Case& c) {
   const double fields = (k_omega ? 8 : 5) * s.cell + 3 * s.face;
   parts.push_back({"FlowFields", fields});
   if (!c.output.snapshot_at_peak.empty()) parts.push_back({"fields at the peak", fields});
-  bool no_slip = false;  // the domain walls' treatment: 4 cell fields (kernels::DomainWallValues)
+  bool no_slip = false;  // the domain walls' treatment (kernels::DomainWallValues)
   for (BoundaryKind k : c.boundaries.side) no_slip = no_slip || k == BoundaryKind::wall_no_slip;
+  const bool body = c.body.type != BodyType::none;
   if (k_omega)
-    parts.push_back({"k-omega", (17 + (no_slip ? 4 : 0)) * s.cell +
-                                    (c.body.type != BodyType::none ? 3 * s.cell + 2 * s.face : 0)});
+    parts.push_back({"k-omega", (17 + (no_slip ? 2 : 0) + (no_slip || body ? 2 : 0)) * s.cell +
+                                    (body ? 7 * s.cell + 2 * s.face : 0)});
   double flow = 4 * s.face + 3 * s.cell + 3 * s.face + 2 * s.face;
   if (c.solver.momentum_transport == MomentumTransport::mass) flow += s.cell;
   if (c.solver.gravity_density == GravityDensity::line_average && c.fluids.gravity > 0) flow += s.cell + s.face;

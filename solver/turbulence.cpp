@@ -30,7 +30,7 @@ ScalarTransport::Options transport_options() {
 }  // namespace
 
 KOmegaModel::KOmegaModel(const Grid& grid, const Case& c, FlowFields& fields)
-    : grid_(grid), f_(fields), k_ambient_(ambient_tke(c)), omega_given_(c.turbulence.omega.value_or(0)),
+    : grid_(grid), f_(fields), ghosts_(grid, c), k_ambient_(ambient_tke(c)), omega_given_(c.turbulence.omega.value_or(0)),
       viscosity_ratio_(c.turbulence.viscosity_ratio), transport_(grid, "k_omega", transport_options()) {
   constants_.low_re = c.turbulence.low_re ? 1 : 0;
   damping_ = c.turbulence.interface_damping;
@@ -67,12 +67,23 @@ void KOmegaModel::set_wall(int count, const IndexList3& cells, const VectorList&
   wall_.y_plus = View1("k_omega::y_plus", count);
   wall_.wall_viscosity = View1("k_omega::wall_viscosity", count);
   wall_.wetted_area = View1("k_omega::wetted_area", count);
+  auto cell = [&](const char* name) { return grid_.make_cell_field(name); };
+  if (!domain_wall_.omega.data()) {
+    domain_wall_.omega = cell("k_omega::wall_omega");
+    domain_wall_.production = cell("k_omega::wall_production");
+  }
+  wall_cells_.omega = domain_wall_.omega;
+  wall_cells_.production = domain_wall_.production;
+  wall_cells_.friction.coefficient = cell("k_omega::wall_friction");
+  for (int a = 0; a < 3; ++a) wall_cells_.friction.normal[a] = cell("k_omega::wall_friction_normal");
 }
 
 void KOmegaModel::update_wall(const Frame& frame) {
   if (domain_wall_.omega.data()) {
     Kokkos::deep_copy(domain_wall_.omega, 0.0);
     Kokkos::deep_copy(domain_wall_.production, 0.0);
+  }
+  if (domain_wall_.y_plus.data()) {
     Kokkos::deep_copy(domain_wall_.y_plus, 0.0);
     for (int side = 0; side < 6; ++side)
       if (no_slip_[side])
@@ -81,9 +92,15 @@ void KOmegaModel::update_wall(const Frame& frame) {
                                     domain_wall_);
   }
   if (surface_.count == 0) return;
+  Kokkos::deep_copy(wall_cells_.friction.coefficient, 0.0);
+  for (int a = 0; a < 3; ++a) Kokkos::deep_copy(wall_cells_.friction.normal[a], 0.0);
   kernels::cut_cell_wall_values(grid_.metric(), surface_.count, surface_.cells, surface_.area_vector,
-                                surface_.centroid, f_.velocity, f_.density, f_.viscosity, f_.alpha, frame,
-                                grid_.is_2d() ? 1 : 0, law_, wall_);
+                                surface_.centroid, f_.velocity, f_.aperture, f_.density, f_.viscosity, f_.alpha,
+                                frame, grid_.is_2d() ? 1 : 0, law_, constants_.beta0, constants_.beta_star0, wall_,
+                                wall_cells_);
+  // The momentum's face on a periodic side reads the cell beyond it (kernels::add_wall_friction).
+  ghosts_.fill_mirror(wall_cells_.friction.coefficient);
+  for (int a = 0; a < 3; ++a) ghosts_.fill_mirror(wall_cells_.friction.normal[a]);
 }
 
 void KOmegaModel::initialise() {

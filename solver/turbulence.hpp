@@ -66,8 +66,11 @@ class KOmegaModel {
   // k^{n-1} and omega^{n-1}, which a checkpoint holds (BDF2's history).
   const CellField& tke_old() const { return k_old_; }
   const CellField& omega_old() const { return omega_old_; }
-  // The domain walls' values of the last update_wall() (empty fields without a no-slip side).
+  // The domain walls' values of the last update_wall() (empty fields without a no-slip side;
+  // omega and production also hold the body's wall cells').
   const kernels::DomainWallValues& domain_walls() const { return domain_wall_; }
+  // The body's wall friction for the momentum predictor (empty without a body).
+  const kernels::WallFriction& wall_friction() const { return wall_cells_.friction; }
 
  private:
   kernels::ScalarInputs transport_inputs(const CellField& phi_n, const CellField& phi_nm1, const CellField& gamma,
@@ -75,6 +78,7 @@ class KOmegaModel {
 
   const Grid& grid_;
   FlowFields& f_;
+  BoundaryConditions ghosts_;  // the wall friction's ghosts (wrapped across periodic sides)
   kernels::KOmegaConstants constants_;
   double k_ambient_ = 0;        // m^2/s^2
   double omega_given_ = 0;      // 1/s; 0: from the viscosity ratio per cell
@@ -95,6 +99,7 @@ class KOmegaModel {
     VectorList area_vector, centroid;
   } surface_;
   kernels::CutWallValues wall_;
+  kernels::CutWallCells wall_cells_;  // omega and production shared with domain_wall_
   std::array<bool, 6> no_slip_{};  // the domain sides with the wall function
   kernels::DomainWallValues domain_wall_;
   kernels::WallLaw law_;

@@ -368,7 +368,13 @@ void body_kernels(const solver::Grid& grid, Fields& f) {
   const int pieces = s.size > 0 ? s.size : 1;
   const CutWallValues wall{View1("check::u_star", pieces), View1("check::y_plus", pieces),
                            View1("check::mu_w", pieces), View1("check::wetted", pieces)};
-  cut_cell_wall_values(g, s.size, s.cell, s.area_vector, s.centroid, f.u, f.rho, f.mu, f.x, Frame(), 0, WallLaw(), wall);
+  CutWallCells wall_cells;
+  wall_cells.omega = grid.make_cell_field("check::wall_omega");
+  wall_cells.production = grid.make_cell_field("check::wall_production");
+  wall_cells.friction.coefficient = grid.make_cell_field("check::wall_friction");
+  for (int a = 0; a < 3; ++a) wall_cells.friction.normal[a] = grid.make_cell_field("check::wall_friction_normal");
+  cut_cell_wall_values(g, s.size, s.cell, s.area_vector, s.centroid, f.u, f.aperture, f.rho, f.mu, f.x, Frame(), 0, WallLaw(),
+                       Real(0.072), Real(0.09), wall, wall_cells);
   wetted_y_plus(s.size, wall);
   viscous_loads(g, s.size, s.cell, s.area_vector, s.centroid, f.u, f.mu, Frame(), 0, about, wall.wall_viscosity);
   Kokkos::View<int*, MemSpace> entries("check::probe_entries", s.size > 0 ? 1 : 0);

@@ -34,3 +34,23 @@ TEST(ChannelLong, WallResolvedReTau1000GridSequence) {
     for (int m = 1; m < 5; ++m) EXPECT_NEAR(r.u_at(lm_y[m]) / lm_u[m], 1.0, 0.03) << "y+ = " << lm_y[m];
   }
 }
+
+TEST(ChannelLong, CutCellWallsRotatedTenDegrees) {
+  // Issue 18's second cut-cell check: the wall-function channel between body walls at 10 degrees
+  // to the grid (tan = 24 / 136 on cells of 0.1 delta, periodic in x and z;
+  // tests/unit/channel_cases.hpp) gives the domain-wall channel's U_b+ within 2%, the bound the
+  // issue set before the run. It fails (docs/turbulence.md, section 3): the friction velocity the
+  // wall function reads at the samples is about 1.4 where the momentum balance asks 1, so the
+  // friction the staircase's faces receive is about half of rho u*^2 on the pieces' area; 12 min
+  // on 2 cores.
+  ChannelSetup wall;
+  wall.cells = 10;
+  const ChannelResult reference = run_channel(wall);
+  BodyChannelSetup s;
+  s.rotated = true;
+  s.stl = testing::TempDir() + "rotated_slabs.stl";
+  const BodyChannelResult r = run_body_channel(s);
+  report_body_channel("rotated 10 deg", r, reference);
+  EXPECT_LT(r.bulk_change, 1e-3);
+  EXPECT_NEAR(r.bulk / reference.bulk, 1.0, 0.02);
+}

@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <stdexcept>
+#include <string>
 
 using namespace plunge::validation;
 
@@ -68,4 +70,38 @@ TEST(Channel, WallFunctionAtYPlus1000FollowsTheLogLaw) {
   EXPECT_LT(r.bulk_change, 1e-3);
   EXPECT_NEAR(r.wall_shear, 1.0, 0.01);
   EXPECT_NEAR(r.u_plus[0] / log_law, 1.0, 0.03);
+}
+
+TEST(Channel, WallFunctionOnCutCellWallsGivesTheDomainWallsBulkVelocity) {
+  // Issue 18's check of the cut-cell wall treatment: the wall-function channel with its wall as a
+  // body whose face lies 0.3 of a cell off the grid lines (tests/unit/channel_cases.hpp) gives the
+  // domain-wall channel's U_b+ (the same Re_tau, cells of 0.1 delta) within 2%, the bound the
+  // issue set before the run. The same channel rotated 10 degrees to the grid is the long test
+  // ChannelLong.CutCellWallsRotatedTenDegrees.
+  ChannelSetup wall;
+  wall.cells = 10;
+  const ChannelResult reference = run_channel(wall);
+  BodyChannelSetup s;
+  s.stl = testing::TempDir() + "aligned_slab.stl";
+  const BodyChannelResult r = run_body_channel(s);
+  report_body_channel("aligned, offset 0.3 h", r, reference);
+  EXPECT_LT(r.bulk_change, 1e-3);
+  EXPECT_NEAR(r.bulk / reference.bulk, 1.0, 0.02);
+}
+
+TEST(Channel, ABodyAcrossAPeriodicSideMustRepeatWithTheDomain) {
+  // The same slab reaching only 1 m beyond x = 0 and x = 4: the ghost cells 2 and 4 m beyond
+  // the seam are water where the cells they wrap to are cut, so the seam's cells would see
+  // another wall than the other side's. Refused before any step, naming the body and the axis.
+  BodyChannelSetup s;
+  s.pad = 1;
+  s.stl = testing::TempDir() + "short_slab.stl";
+  try {
+    plunge::solver::Simulation sim(plunge::solver::parse_case(body_channel_case(s), "short_slab.toml"));
+    FAIL() << "a body that does not repeat across the periodic x sides was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("short_slab.toml: [body] crosses the periodic x sides but does not repeat"), std::string::npos)
+        << what;
+  }
 }
