@@ -22,13 +22,13 @@
 namespace plunge::kernels {
 
 // The wall friction of the body's cut-cell wall under the k-omega model's wall function
-// (kernels/wall_function.hpp, cut_cell_wall_values), per cell: the shear rho u*^2 of the law on
-// the true area |S| of the pieces the cell samples, a force per volume -K (u - u_wall)_t. It
+// (kernels/wall_function.hpp, cut_cell_wall_values), per cut cell: the shear rho u*^2 of the law
+// on the true area |S| of the cell's pieces, a force per volume -K (u - u_wall)_t. It
 // replaces the staircase's wall edges (add_diffusion), whose stress (mu + mu_t) u_P / h is some
 // ln(E y+) times rho u*^2 once mu_t has its log-layer value, and which see the wall a whole cell
 // away whatever the cut (docs/turbulence.md, section 3).
 struct WallFriction {
-  CellField coefficient;  // K: the sum over the pieces sampled here of rho u*^2 / |du_t| |S| / V [kg/(m^3 s)]
+  CellField coefficient;  // K: the sum over the cell's pieces of rho u*^2 / |du_t| |S| / V [kg/(m^3 s)]
   CellField normal[3];    // the same sum with each term times the piece's unit normal n_a
 };
 
@@ -183,6 +183,18 @@ KOKKOS_INLINE_FUNCTION void add_convection(const MomentumInputs& in, int c, int 
   }
 }
 
+// Where the wall friction takes the cut-cell wall's shear (add_wall_friction), the staircase's
+// own wall stresses are dropped: the viscosity between the u_c point and a neighbour face along a
+// that lies inside the body is 0. Across (a != c) that is the wall edge's shear; along (a == c)
+// a riser's normal stress 2 (mu + mu_t) u_P / h^2, a drag some hundred times the driving gradient
+// of a channel 10 degrees to the grid (docs/turbulence.md, section 3).
+KOKKOS_INLINE_FUNCTION void drop_wall_stresses(const MomentumInputs& in, int c, int i, int j, int k, int a, Real& mu_m,
+                                               Real& mu_p) {
+  if (!in.wall_friction.coefficient.data()) return;
+  if (closed_face(in, c, i, j, k, a, 1)) mu_p = 0;
+  if (closed_face(in, c, i, j, k, a, -1)) mu_m = 0;
+}
+
 // Diffusion of u_c along axis a, with the viscosities at the two faces of the u_c control volume;
 // the part on u_c itself implicit, the transpose part d/dx_a (mu du_a/dx_c), a != c, explicit.
 // w: the control volume's width along a.
@@ -194,13 +206,7 @@ KOKKOS_INLINE_FUNCTION void add_diffusion(const MomentumInputs& in, int c, int a
     // Cell centres on either side: normal stress 2 mu du_c/dx_c (the transpose part included).
     mu_m = 2 * (in.mu(i - ci, j - cj, k - ck));
     mu_p = 2 * (in.mu(i, j, k));
-    // Nor does a staircase riser (the face ahead inside the body) where the wall friction acts:
-    // 2 (mu + mu_t) u_P / h^2 there was a drag some hundred times the driving gradient of a
-    // channel 10 degrees to the grid (docs/turbulence.md, section 3).
-    if (in.wall_friction.coefficient.data()) {
-      if (closed_face(in, c, i, j, k, a, 1)) mu_p = 0;
-      if (closed_face(in, c, i, j, k, a, -1)) mu_m = 0;
-    }
+    drop_wall_stresses(in, c, i, j, k, a, mu_m, mu_p);
   } else {
     const int ai = (a == 0), aj = (a == 1), ak = (a == 2);
     // Edges: the mean of the four cells around each.
@@ -208,12 +214,7 @@ KOKKOS_INLINE_FUNCTION void add_diffusion(const MomentumInputs& in, int c, int a
                    in.mu(i - ci + ai, j - cj + aj, k - ck + ak));
     mu_m = 0.25 * (in.mu(i, j, k) + in.mu(i - ci, j - cj, k - ck) + in.mu(i - ai, j - aj, k - ak) +
                    in.mu(i - ci - ai, j - cj - aj, k - ck - ak));
-    // A wall edge (the neighbour face inside the body) carries no stress where the wall friction
-    // takes the wall's shear (add_wall_friction).
-    if (in.wall_friction.coefficient.data()) {
-      if (closed_face(in, c, i, j, k, a, 1)) mu_p = 0;
-      if (closed_face(in, c, i, j, k, a, -1)) mu_m = 0;
-    }
+    drop_wall_stresses(in, c, i, j, k, a, mu_m, mu_p);
     // Transpose part, explicit: du_a/dx_c on the same two edges.
     const View3& ua = in.uk[a];
     const Real dc = in.g.centre_distance(c, idx[c]);

@@ -86,10 +86,10 @@ inline void wall_values(const View1& speed, const View1& distance, const View1& 
       });
 }
 
-// The body's wall function in the cells that sample it (body_force.hpp, wall_sample): omega's
-// wall value and k's production (the DomainWallValues fields, so that the sources of
-// kernels/k_omega.hpp treat both walls alike), and the wall friction the momentum predictor
-// applies there (kernels/momentum.hpp, WallFriction).
+// The body's wall function in cell fields: omega's wall value and k's production in the cells
+// that sample the pieces (body_force.hpp, wall_sample; the DomainWallValues fields, so that the
+// sources of kernels/k_omega.hpp treat both walls alike), and the wall friction the momentum
+// predictor applies in the pieces' cut cells (kernels/momentum.hpp, WallFriction).
 struct CutWallCells {
   CellField omega, production;  // as DomainWallValues' (the larger over the pieces sampled here)
   WallFriction friction;
@@ -109,7 +109,7 @@ struct CutWallValues {
 // without a sample gets zeros (no wall shear).
 // With `cell_out` (fields zeroed by the caller): the sample cell's omega wall value and k's
 // production at the distance d, as on the domain walls (domain_wall_values), and the piece's
-// wall friction rho u*^2 / |du_t| |S| / V added to the cell's. Without the friction in the
+// wall friction rho u*^2 / |du_t,cut| |S| / V added to its cut cell's. Without the friction in the
 // momentum predictor, whose staircase wall stress (mu + mu_t) u_P / h is some ln(E y+) times
 // rho u*^2 once mu_t has its log-layer value, the pinned omega had raised the 1 mm wedge drop's
 // a_zmax 2.8% over the laminar run's (commit 13089ce; docs/turbulence.md, section 3).
@@ -174,7 +174,6 @@ struct DomainWallValues {
   CellField omega;       // omega's wall value [1/s]
   CellField production;  // k's production [Pa/s]: (tau_w - mu du/dy) du/dy with the law's du/dy
   CellField viscosity;   // rho u*^2 y / |u_t| [Pa s], at the ghost beside the wall cell
-  CellField y_plus;      // u* y / nu at the wall cell's centre (the largest over its walls)
 };
 
 // "wall::domain_side": the values of one no-slip side (2 axis + high) in its boundary cells,
@@ -226,7 +225,6 @@ inline void domain_wall_values(const GridMetric& metric, int side, const FaceFie
         const Real w = wall_omega(us, y, nu, beta0, beta_star0, wl);
         o.omega(i, j, k) = w > o.omega(i, j, k) ? w : o.omega(i, j, k);
         o.production(i, j, k) += r * us * us * us * us / nu * slope * (1 - slope);
-        o.y_plus(i, j, k) = y_plus > o.y_plus(i, j, k) ? y_plus : o.y_plus(i, j, k);
         const int gi = i - (d == 0) * (high ? -1 : 1), gj = j - (d == 1) * (high ? -1 : 1),
                   gk = k - (d == 2) * (high ? -1 : 1);
         // Still fluid (no shear): the laminar wall viscosity, which the limit u* -> 0 gives.

@@ -13,7 +13,7 @@
 //     the cut cells' centroids 3 cell + 6 face components (2 face)      =  9, and the wall
 //     friction and its normal 4 cell                                      =  4; the wall cells'
 //     omega and production 2 cell (with a no-slip side or a body)        =  2; with a no-slip
-//     side, the domain walls' viscosity and y+ 2 cell                    =  2
+//     side, the domain walls' viscosity 1 cell                           =  1
 //   FlowSolver work (solver/flow_solver.cpp)       4 face + 3 cell      = 15   (u_n, u_iter, u_star, flux; rhs, p_corr, surface_outflow)
 //     density_old (momentum_transport = "mass")    1 cell               =  1
 //     outlet pressures held, target, delta         3 face               =  9
@@ -84,7 +84,7 @@ MemoryEstimate estimate_memory(const Case& c) {
   for (BoundaryKind k : c.boundaries.side) no_slip = no_slip || k == BoundaryKind::wall_no_slip;
   const bool body = c.body.type != BodyType::none;
   if (k_omega)
-    parts.push_back({"k-omega", (17 + (no_slip ? 2 : 0) + (no_slip || body ? 2 : 0)) * s.cell +
+    parts.push_back({"k-omega", (17 + (no_slip ? 1 : 0) + (no_slip || body ? 2 : 0)) * s.cell +
                                     (body ? 7 * s.cell + 2 * s.face : 0)});
   double flow = 4 * s.face + 3 * s.cell + 3 * s.face + 2 * s.face;
   if (c.solver.momentum_transport == MomentumTransport::mass) flow += s.cell;

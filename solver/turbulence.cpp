@@ -55,8 +55,7 @@ KOmegaModel::KOmegaModel(const Grid& grid, const Case& c, FlowFields& fields)
     if (c.boundaries.side[side] == BoundaryKind::pressure_outlet) adiabatic_sides_ |= 1 << side;
   }
   if (any_wall)
-    domain_wall_ = {cell("k_omega::wall_omega"), cell("k_omega::wall_production"), cell("k_omega::wall_viscosity"),
-                    cell("k_omega::wall_y_plus")};
+    domain_wall_ = {cell("k_omega::wall_omega"), cell("k_omega::wall_production"), cell("k_omega::wall_viscosity")};
 }
 
 void KOmegaModel::set_wall(int count, const IndexList3& cells, const VectorList& area_vector,
@@ -83,8 +82,7 @@ void KOmegaModel::update_wall(const Frame& frame) {
     Kokkos::deep_copy(domain_wall_.omega, 0.0);
     Kokkos::deep_copy(domain_wall_.production, 0.0);
   }
-  if (domain_wall_.y_plus.data()) {
-    Kokkos::deep_copy(domain_wall_.y_plus, 0.0);
+  if (domain_wall_.viscosity.data()) {
     for (int side = 0; side < 6; ++side)
       if (no_slip_[side])
         kernels::domain_wall_values(grid_.metric(), side, f_.velocity, f_.density, f_.viscosity, f_.fluid_fraction,

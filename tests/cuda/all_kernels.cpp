@@ -233,7 +233,7 @@ void scalar_kernels(const solver::Grid& grid, Fields& f) {
   k_omega_sources(model, cells, out);
   // The domain walls' values, and the sources with them (the held omega, the wall production).
   const DomainWallValues walls{grid.make_cell_field("check::wall_omega"), grid.make_cell_field("check::wall_production"),
-                               grid.make_cell_field("check::wall_viscosity"), grid.make_cell_field("check::wall_y_plus")};
+                               grid.make_cell_field("check::wall_viscosity")};
   const KOmegaConstants constants;
   domain_wall_values(grid.metric(), 4, f.u, f.rho, f.mu, f.fluid_fraction, constants.beta0, constants.beta_star0,
                      WallLaw(), 0, walls);

@@ -37,16 +37,16 @@ TEST(ChannelLong, WallResolvedReTau1000GridSequence) {
 
 TEST(ChannelLong, CutCellWallsRotatedTenDegrees) {
   // Issue 18's second cut-cell check: the wall-function channel between body walls at 10 degrees
-  // to the grid (tan = 24 / 136 on cells of 0.1 delta, periodic in x and z;
-  // tests/unit/channel_cases.hpp) gives the domain-wall channel's U_b+ within 2%, the bound the
-  // issue set before the run. It fails (docs/turbulence.md, section 3): the friction velocity the
-  // wall function reads at the samples is about 1.4 where the momentum balance asks 1, so the
-  // friction the staircase's faces receive is about half of rho u*^2 on the pieces' area; 12 min
-  // on 2 cores.
+  // to the grid (tan = 12 / 68 on cells of 0.2 delta, periodic in x and z;
+  // tests/unit/channel_cases.hpp) gives the domain-wall channel's U_b+ on the same cells within
+  // 2%, the bound the issue set before the run. It fails (docs/turbulence.md, section 3): the
+  // friction velocity the wall function reads at the samples is about 1.4 where the momentum
+  // balance asks 1; 2 min on 2 cores (cells of 0.1 delta: 6 min).
   ChannelSetup wall;
-  wall.cells = 10;
+  wall.cells = 5;
   const ChannelResult reference = run_channel(wall);
   BodyChannelSetup s;
+  s.cells = 5;
   s.rotated = true;
   s.stl = testing::TempDir() + "rotated_slabs.stl";
   const BodyChannelResult r = run_body_channel(s);

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -98,6 +99,8 @@ TEST(Channel, ABodyAcrossAPeriodicSideMustRepeatWithTheDomain) {
   s.stl = testing::TempDir() + "short_slab.stl";
   try {
     plunge::solver::Simulation sim(plunge::solver::parse_case(body_channel_case(s), "short_slab.toml"));
+    std::ostringstream log;
+    sim.run("", log);  // the body is cut at the run's start
     FAIL() << "a body that does not repeat across the periodic x sides was accepted";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
