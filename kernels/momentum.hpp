@@ -7,7 +7,8 @@
 //    face's volume, that water's velocity is mixed into the history (add_time_history).
 //  - Convection: second-order upwind (three-point one-sided difference on the non-uniform grid)
 //    by deferred correction on an implicit first-order upwind part, so the implicit operator is
-//    an M-matrix and the sweeps converge for any Courant number.
+//    an M-matrix and the sweeps converge for any Courant number; in advective form, or with the
+//    k-omega model's wall friction on a body in flux form (add_flux_convection).
 //  - Diffusion: central, full stress form; the part on u_c itself (d/dx_a (mu du_c/dx_a), with
 //    2 mu along c) is implicit, the transpose part d/dx_a (mu du_a/dx_c), a != c, explicit.
 //  - rho_f is the arithmetic mean of the two cells the face separates, the same face density as
@@ -18,6 +19,7 @@
 #pragma once
 
 #include "kernels/grid_metric.hpp"
+#include "kernels/projection.hpp"
 
 namespace plunge::kernels {
 
@@ -46,6 +48,9 @@ struct MomentumInputs {
   FaceField rho_g;        // face weights rho_g,f (kernels/gravity_density.hpp); empty: rho_f
   FaceField aperture;     // open-area fraction of the faces (cut cells); empty: all open
   WallFriction wall_friction;  // empty: the staircase's wall edges (laminar)
+  // The convection in flux form (add_flux_convection) instead of the advective form
+  // (add_convection): set with the wall friction (k-omega with a body).
+  int flux_convection = 0;
   Frame frame;            // motion of the mesh: convection uses u - u_grid, rotation adds omega x u
   Real c0, c1, c2;        // BDF coefficients
   Real inv_dt;
@@ -179,6 +184,99 @@ KOKKOS_INLINE_FUNCTION void add_convection(const MomentumInputs& in, int c, int 
       const Real fu = at(u, i, j, k, a, s);
       const Real sou = one_sided_derivative(up, fu, at(u, i, j, k, a, 2 * s), h, hh, -s);
       row.src -= vel * (sou - Real(-s) * (up - fu) / h);
+    }
+  }
+}
+
+// The convection in flux form, with the wall friction of the k-omega model (flux_convection). The
+// advective form above, with the terms whose upwind face lies in the body dropped, is not a
+// momentum balance beside a wall slanted to the grid: at the rising floor of a channel 10 degrees
+// to the grid the dropped -u_z du/dz (u_z = U sin theta, du/dz the wall layer's steep profile) is
+// a force along the wall of order u_z u_P / h, which ran that channel away to 100 m/s once its
+// wall layer was right (docs/turbulence.md, section 3). The flux form,
+//   (1/V) sum_f F_f (u_f - u_P) = (1/V) sum_{inflow f} |F_f| (u_P - u_nb,f) + deferred correction,
+// with F_f the mesh-relative volume fluxes of the u_c control volume's faces (half the two
+// pressure cells' face fluxes, apertures included: they sum to 0 as the cells' balances do) and
+// V the control volume's (the same volume as every other term of the row, so that the
+// face terms cancel in the sum over the rows as the pressure's do), moves momentum and makes none.
+// It holds on every row: with the flux form beside the wall only, the seam between the forms
+// made momentum as the advective form does (the channel: U_b+ +58%). Water that reaches a
+// control volume through a face whose u_c point lies in the body (it crossed a corner of the
+// staircase) brings the velocity it had when it entered that point's volume (passed_velocity), not
+// the body's, which would act as a drag of 1.5 u^2 / h (the reason the advective form drops such
+// terms, docs/validation.md). The face values are second-order upwind, deferred as in
+// add_convection; first order where the second upwind point lies in the body.
+
+// The mesh-relative volume flux through face (i, j, k) of the cells along axis a [m^3/s]
+// (projection.hpp, face_volume_flux).
+KOKKOS_INLINE_FUNCTION Real face_flux_at(const MomentumInputs& in, int a, int i, int j, int k) {
+  Real r[3];
+  in.g.point(a, i, j, k, r);
+  const Real open = in.aperture.x.data() ? in.aperture[a](i, j, k) : Real(1);
+  return open * face_area(in.g, a, i, j, k) * (in.uk[a](i, j, k) - in.frame.velocity_at(r, a));
+}
+
+// The volume flux along +a through the u_c control volume's face on side s (-1, +1) along axis a:
+// along c the mean of the two c-faces of the cell that face lies in (the cell above the u_c point
+// for s = +1, below it for s = -1), across (a != c) the mean of the a-faces on side s of the two
+// cells the u_c point separates.
+KOKKOS_INLINE_FUNCTION Real control_volume_flux(const MomentumInputs& in, int c, int a, int i, int j, int k, int s) {
+  const int ci = (c == 0), cj = (c == 1), ck = (c == 2);
+  if (a == c) return Real(0.5) * (face_flux_at(in, c, i, j, k) + face_flux_at(in, c, i + s * ci, j + s * cj, k + s * ck));
+  const int ai = (a == 0), aj = (a == 1), ak = (a == 2), o = s > 0 ? 1 : 0;
+  return Real(0.5) * (face_flux_at(in, a, i + o * ai, j + o * aj, k + o * ak) +
+                      face_flux_at(in, a, i - ci + o * ai, j - cj + o * aj, k - ck + o * ak));
+}
+
+// The velocity u_c of the water leaving the control volume of the u_c point q, which lies in the
+// body: the inflow-weighted mean of q's open neighbours that flow into it; `fallback` where none
+// does.
+KOKKOS_INLINE_FUNCTION Real passed_velocity(const MomentumInputs& in, int c, int qi, int qj, int qk, Real fallback) {
+  Real w = 0, wu = 0;
+  for (int b = 0; b < 3; ++b) {
+    if (in.is_2d && b == 1) continue;
+    for (int t = -1; t <= 1; t += 2) {
+      const Real inflow = -t * control_volume_flux(in, c, b, qi, qj, qk, t);
+      if (!(inflow > 0) || closed_face(in, c, qi, qj, qk, b, t)) continue;
+      w += inflow;
+      wu += inflow * at(in.uk[c], qi, qj, qk, b, t);
+    }
+  }
+  return w > 0 ? wu / w : fallback;
+}
+
+KOKKOS_INLINE_FUNCTION void add_flux_convection(const MomentumInputs& in, int c, int i, int j, int k, const int idx[3],
+                                                MomentumRow& row) {
+  const int ci = (c == 0), cj = (c == 1), ck = (c == 2);
+  const Real volume = Real(0.5) * (in.g.volume(i - ci, j - cj, k - ck) + in.g.volume(i, j, k));
+  const View3& u = in.uk[c];
+  const Real up = at(u, i, j, k, 0, 0);
+  for (int a = 0; a < 3; ++a) {
+    if (in.is_2d && a == 1) continue;
+    const int ai = (a == 0), aj = (a == 1), ak = (a == 2);
+    for (int s = -1; s <= 1; s += 2) {
+      const Real out = s * control_volume_flux(in, c, a, i, j, k, s);  // > 0: out of the volume
+      if (out == 0) continue;
+      const Real rate = kmath::abs(out) / volume;
+      // From the u_c point on side s, and from this one, to the face between them: the face lies
+      // midway along c, on a cell face across.
+      const Real to_face_nb = a == c ? Real(0.5) * neighbour_distance(in.g, c, a, idx[a], s)
+                                     : Real(0.5) * in.g.width[a](idx[a] + s);
+      const Real to_face_p = a == c ? to_face_nb : Real(0.5) * in.g.width[a](idx[a]);
+      if (out < 0) {  // inflow from side s: u_f = u_U + (u_U - u_UU) (x_f - x_U) / (x_U - x_UU)
+        row.ap += rate;
+        if (closed_face(in, c, i, j, k, a, s)) {
+          row.src += rate * passed_velocity(in, c, i + s * ai, j + s * aj, k + s * ak, up);
+          continue;
+        }
+        row.anb[2 * a + (s > 0)] += rate;
+        if (!closed_face(in, c, i, j, k, a, 2 * s)) {
+          const Real fu = at(u, i, j, k, a, s), fuu = at(u, i, j, k, a, 2 * s);
+          row.src += rate * (fu - fuu) * to_face_nb / neighbour_distance(in.g, c, a, idx[a] + s, s);
+        }
+      } else if (!closed_face(in, c, i, j, k, a, -s)) {  // outflow: u_f from this point's side
+        row.src -= rate * (up - at(u, i, j, k, a, -s)) * to_face_p / neighbour_distance(in.g, c, a, idx[a], -s);
+      }
     }
   }
 }
@@ -322,11 +420,12 @@ KOKKOS_INLINE_FUNCTION MomentumRow momentum_row(const MomentumInputs& in, int c,
   Real r[3];
   in.g.point(c, i, j, k, r);
   add_rotation(in, c, i, j, k, row);
+  if (in.flux_convection) add_flux_convection(in, c, i, j, k, idx, row);
   for (int a = 0; a < 3; ++a) {
     if (in.is_2d && a == 1) continue;
     const Real hm = neighbour_distance(in.g, c, a, idx[a], -1);
     const Real hp = neighbour_distance(in.g, c, a, idx[a], +1);
-    add_convection(in, c, a, i, j, k, idx, r, hm, hp, row);
+    if (!in.flux_convection) add_convection(in, c, a, i, j, k, idx, r, hm, hp, row);
     add_diffusion(in, c, a, i, j, k, idx, inv_rho, hm, hp, cv_width(in.g, c, a, idx[a]), row);
   }
   add_wall_friction(in, c, i, j, k, idx, inv_rho, r, row);

@@ -142,8 +142,10 @@ inline void cut_cell_wall_values(const GridMetric& metric, int count, const Inde
         if (!in_cells) return;
         Real slope = wall_u_plus_slope(o.y_plus(n), wl);
         slope = slope < 0 ? Real(0) : (slope > 1 ? Real(1) : slope);
-        Kokkos::atomic_fetch_max(&c.omega(i, j, k), wall_omega(us, w.d, nu, beta0, beta_star0, wl));
-        Kokkos::atomic_fetch_max(&c.production(i, j, k), r * us * us * us * us / nu * slope * (1 - slope));
+        const Real omega_wall = wall_omega(us, w.d, nu, beta0, beta_star0, wl);
+        const Real production = r * us * us * us * us / nu * slope * (1 - slope);
+        Kokkos::atomic_fetch_max(&c.omega(i, j, k), omega_wall);
+        Kokkos::atomic_fetch_max(&c.production(i, j, k), production);
         // The friction acts on the fluid against the wall, the piece's own cut cell, with the
         // speed of that cell's open faces (the shear rho u*^2 comes from the sample): with the
         // sample's cell instead (one cell off the wall where the cut cell is mostly solid), the
@@ -151,6 +153,15 @@ inline void cut_cell_wall_values(const GridMetric& metric, int count, const Inde
         // against 1.6% (tests/unit/test_channel.cpp).
         int t[3];
         for (int a = 0; a < 3; ++a) t[a] = cells(n, a);
+        // A cut cell whose piece samples its neighbour (mostly solid) holds the sample's values
+        // too: left to the resolved production mu_t S^2, whose strain beside the staircase's
+        // closed faces exceeds the log layer's sqrt(beta*) omega, its k grew until diffusion held
+        // it (k 50 against 3.3 along one wall of the rotated channel, mu_t 10 times the
+        // other's; U_b+ -11% with the convection off, +1.9% with these values).
+        if (t[0] != i || t[1] != j || t[2] != k) {
+          Kokkos::atomic_fetch_max(&c.omega(t[0], t[1], t[2]), omega_wall);
+          Kokkos::atomic_fetch_max(&c.production(t[0], t[1], t[2]), production);
+        }
         const Real xs[3] = {centroid(n, 0), centroid(n, 1), centroid(n, 2)};
         Real du_t[3];
         tangential_velocity(u, aperture, t, xs, w.normal, fr, is_2d, du_t);

@@ -384,6 +384,7 @@ kernels::MomentumInputs FlowSolver::momentum_inputs(double dt, const BdfCoeffici
   in.rho_g = gravity_.rho_g;
   in.aperture = f_.aperture;
   if (turbulence_) in.wall_friction = turbulence_->wall_friction();
+  in.flux_convection = in.wall_friction.coefficient.data() ? 1 : 0;
   in.frame = frame;
   in.c0 = bdf.c0;
   in.c1 = bdf.c1;

@@ -39,9 +39,9 @@ TEST(ChannelLong, CutCellWallsRotatedTenDegrees) {
   // Issue 18's second cut-cell check: the wall-function channel between body walls at 10 degrees
   // to the grid (tan = 12 / 68 on cells of 0.2 delta, periodic in x and z;
   // tests/unit/channel_cases.hpp) gives the domain-wall channel's U_b+ on the same cells within
-  // 2%, the bound the issue set before the run. It fails (docs/turbulence.md, section 3): the
-  // friction velocity the wall function reads at the samples is about 1.4 where the momentum
-  // balance asks 1; 2 min on 2 cores (cells of 0.1 delta: 6 min).
+  // 2%, the bound the issue set before the run. It failed at +24% until the mostly-solid cut
+  // cells held their samples' wall values and the convection took its flux form
+  // (docs/turbulence.md, section 3): -1.0% since; 2 min on 2 cores.
   ChannelSetup wall;
   wall.cells = 5;
   const ChannelResult reference = run_channel(wall);
