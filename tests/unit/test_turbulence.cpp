@@ -226,7 +226,8 @@ TEST(Turbulence, FreeFallWedgeWithKOmegaKeepsTheLaminarPeak) {
   // the model does nothing); and the ambient omega times 10 (viscosity ratio 10 -> 1) moves
   // a_zmax by less than 1% (the ambient turbulence decays in the water long before the impact
   // shears it). y+ on the wedge is reported: the wall function gives the viscous loads their
-  // shear, rho u*^2; omega's wall value is not yet pinned (kernels/wall_function.hpp).
+  // shear, rho u*^2, holds omega's wall value in the wall cells and applies the wall friction
+  // (kernels/wall_function.hpp; the convection then in flux form, kernels/momentum.hpp).
   const WedgeRun laminar = wedge_drop_1mm("", 0);
   const WedgeRun model = wedge_drop_1mm("k_omega", 10);
   const WedgeRun stiff = wedge_drop_1mm("k_omega", 1);
